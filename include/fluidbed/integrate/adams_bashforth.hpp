@@ -1,0 +1,193 @@
+// Adams–Bashforth multistep integrator of order 1–4 for any contiguous block of state
+// (SPEC §6; the paper's eq. 13 is mis-indexed, the form here is the standard one):
+//   y_{n+1} = y_n + dt * sum_k b_k f_{n-k},   AB3: b = (23, -16, 5)/12,  f = dy/dt.
+// It knows nothing of particles or gas: positions, velocities and the gas's conserved
+// variables are all just blocks. Past rates live in a ring buffer rotated by index.
+// Tested in tests/unit/integrate/adams_bashforth_test.cpp (order 3 with an exact start,
+// order 2 with the AB1->AB2 ramp, SPEC §6.2).
+#pragma once
+
+#include <fluidbed/core/error.hpp>
+#include <fluidbed/core/types.hpp>
+
+#include <array>
+#include <vector>
+
+namespace fluidbed::integrate {
+
+// Coefficients b_k (k = 0 is the newest rate) of the order-p method.
+template <int Order>
+struct AdamsBashforthCoefficients;
+template <>
+struct AdamsBashforthCoefficients<1> {
+  static constexpr std::array<real, 1> b{1.0};
+};
+template <>
+struct AdamsBashforthCoefficients<2> {
+  static constexpr std::array<real, 2> b{1.5, -0.5};
+};
+template <>
+struct AdamsBashforthCoefficients<3> {
+  static constexpr std::array<real, 3> b{23.0 / 12.0, -16.0 / 12.0, 5.0 / 12.0};
+};
+template <>
+struct AdamsBashforthCoefficients<4> {
+  static constexpr std::array<real, 4> b{55.0 / 24.0, -59.0 / 24.0, 37.0 / 24.0, -9.0 / 24.0};
+};
+
+// Largest stable |lambda dt| of AB<Order> on the negative real axis and on the imaginary
+// axis (SPEC §6.1; AB1/AB2 are unstable on the imaginary axis, reported as 0).
+template <int Order>
+struct AdamsBashforthStability;
+template <>
+struct AdamsBashforthStability<1> {
+  static constexpr real real_axis = 2.0, imaginary_axis = 0.0;
+};
+template <>
+struct AdamsBashforthStability<2> {
+  static constexpr real real_axis = 1.0, imaginary_axis = 0.0;
+};
+template <>
+struct AdamsBashforthStability<3> {
+  static constexpr real real_axis = 6.0 / 11.0, imaginary_axis = 0.7236272270;
+};
+
+template <int Order>
+class AdamsBashforth {
+  static_assert(Order >= 1 && Order <= 4, "AdamsBashforth is provided for orders 1 to 4");
+
+ public:
+  static constexpr int order = Order;
+
+  explicit AdamsBashforth(Index size = 0) { resize(size); }
+
+  // Sets the block size and forgets the history (the next steps ramp up from AB1).
+  void resize(Index size) {
+    require_non_negative("AdamsBashforth size", static_cast<double>(size));
+    size_ = size;
+    history_.assign(static_cast<std::size_t>(size * Order), 0.0);
+    reset();
+  }
+  // Forgets the history: the next step is AB1, then AB2, ... up to Order.
+  void reset() {
+    depth_ = 0;
+    head_ = 0;
+    dt_ = 0.0;
+  }
+  Index size() const { return size_; }
+  // Number of past rates held (0 before the first step, at most Order - 1 after it).
+  int history_depth() const { return depth_; }
+
+  // Exact-history start: provide f_{n-1}, ..., f_{n-Order+1} (oldest last) before the first
+  // advance, e.g. from an analytic solution or a Runge–Kutta start (SPEC §6.2).
+  void seed_history(const std::vector<const real*>& past_rates_newest_first, real dt) {
+    reset();
+    if (static_cast<int>(past_rates_newest_first.size()) > Order - 1)
+      throw InvalidParameter("AdamsBashforth seed_history count", static_cast<double>(past_rates_newest_first.size()),
+                             "[0, Order-1]");
+    require_positive("dt", dt);
+    dt_ = dt;
+    const int count = static_cast<int>(past_rates_newest_first.size());
+    // Slots are filled so that slot (head_ - k) mod Order holds f_{n-k}.
+    for (int k = count; k >= 1; --k) {
+      real* slot = slot_ptr((head_ - k + Order) % Order);
+      const real* src = past_rates_newest_first[static_cast<std::size_t>(k - 1)];
+      for (Index i = 0; i < size_; ++i) slot[i] = src[i];
+    }
+    depth_ = count;
+  }
+
+  // y <- y_{n+1} from y_n and the current rate f_n (which is stored for later steps).
+  // dt must stay constant between resets: a variable-step AB needs other coefficients.
+  void advance(real* y, const real* rate, real dt) {
+    check_dt(dt);
+    real* newest = slot_ptr(head_);
+    for (Index i = 0; i < size_; ++i) newest[i] = rate[i];
+    const int used = depth_ + 1;  // methods of order `used` during the ramp
+    switch (used) {
+      case 1:
+        apply<1>(y, dt);
+        break;
+      case 2:
+        if constexpr (Order >= 2) apply<2>(y, dt);
+        break;
+      case 3:
+        if constexpr (Order >= 3) apply<3>(y, dt);
+        break;
+      default:
+        if constexpr (Order >= 4) apply<4>(y, dt);
+        break;
+    }
+    head_ = (head_ + 1) % Order;
+    if (depth_ < Order - 1) ++depth_;
+  }
+  void advance(Eigen::Ref<ArrayX> y, const Eigen::Ref<const ArrayX>& rate, real dt) {
+    check_size(y.size(), rate.size());
+    advance(y.data(), rate.data(), dt);
+  }
+
+  // Reorders the stored rates when the entities they belong to are reordered: entity e of
+  // the new order is entity new_to_old[e] of the old one, each with `components` values.
+  void permute(const std::vector<Index>& new_to_old, int components) {
+    if (static_cast<Index>(new_to_old.size()) * components != size_)
+      throw InvalidParameter("AdamsBashforth permute size", static_cast<double>(new_to_old.size()),
+                             "block size / components");
+    std::vector<real> scratch(static_cast<std::size_t>(size_));
+    for (int s = 0; s < Order; ++s) {
+      real* slot = slot_ptr(s);
+      for (std::size_t e = 0; e < new_to_old.size(); ++e)
+        for (int c = 0; c < components; ++c)
+          scratch[e * components + c] = slot[new_to_old[e] * components + c];
+      std::copy(scratch.begin(), scratch.end(), slot);
+    }
+  }
+
+  // The raw ring buffer, for checkpoints: Order slots of size() values, plus head and depth.
+  const std::vector<real>& raw_history() const { return history_; }
+  int raw_head() const { return head_; }
+  real raw_dt() const { return dt_; }
+  void restore_raw(const std::vector<real>& history, int head, int depth, real dt) {
+    if (history.size() != history_.size())
+      throw InvalidParameter("AdamsBashforth restore size", static_cast<double>(history.size()),
+                             std::to_string(history_.size()));
+    history_ = history;
+    head_ = head;
+    depth_ = depth;
+    dt_ = dt;
+  }
+
+ private:
+  real* slot_ptr(int slot) { return history_.data() + static_cast<std::size_t>(slot) * size_; }
+
+  template <int Used>
+  void apply(real* y, real dt) {
+    constexpr auto b = AdamsBashforthCoefficients<Used>::b;
+    std::array<const real*, Used> f;
+    for (int k = 0; k < Used; ++k) f[k] = slot_ptr((head_ - k + Order) % Order);
+    for (Index i = 0; i < size_; ++i) {
+      real increment = 0.0;
+      for (int k = 0; k < Used; ++k) increment += b[k] * f[k][i];
+      y[i] += dt * increment;
+    }
+  }
+  void check_dt(real dt) {
+    require_positive("dt", dt);
+    if (depth_ > 0 && dt != dt_)
+      throw InvalidParameter("dt", dt, "the constant step " + std::to_string(dt_) +
+                                           " of this Adams-Bashforth history (call reset() to change dt)");
+    dt_ = dt;
+  }
+  void check_size(Index y_size, Index rate_size) const {
+    if (y_size != size_) throw InvalidParameter("AdamsBashforth state size", static_cast<double>(y_size), std::to_string(size_));
+    if (rate_size != size_)
+      throw InvalidParameter("AdamsBashforth rate size", static_cast<double>(rate_size), std::to_string(size_));
+  }
+
+  Index size_ = 0;
+  std::vector<real> history_;
+  int head_ = 0;
+  int depth_ = 0;
+  real dt_ = 0.0;
+};
+
+}  // namespace fluidbed::integrate

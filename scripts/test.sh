@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds fluidbed's tests with g++ (Release) and runs the default suite (everything but
+# the [long] validation runs), then checks that the suite also compiles with clang++.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs"
+(cd build && ctest -LE long --output-on-failure -j"$jobs")
+if [ "${FLUIDBED_SKIP_CLANG:-0}" != "1" ]; then
+  cmake -S . -B build-clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
+        -DFLUIDBED_BUILD_BENCH=OFF -DFLUIDBED_BUILD_EXAMPLES=OFF >/dev/null
+  cmake --build build-clang -j"$jobs"
+  echo "fluidbed: the test suite also compiles with clang++"
+fi

@@ -1,0 +1,61 @@
+# Test layout: tests/unit/<family>/*.cpp -> one executable unit_<family>;
+# tests/physics/*.cpp -> one executable per file. Catch2 cases are discovered by ctest.
+# Cases tagged [long] are left out of the default run and gathered in one ctest
+# test per executable with the label "long" (run them with: ctest -L long).
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(fluidbed_catch_main OBJECT catch_main.cpp)
+target_link_libraries(fluidbed_catch_main PUBLIC Catch2::Catch2 fluidbed_private)
+
+function(fluidbed_add_test_executable name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:fluidbed_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 fluidbed_private)
+  target_compile_definitions(${name} PRIVATE
+    FLUIDBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLUIDBED_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(${name} TEST_SPEC "~[long]" PROPERTIES TIMEOUT 900)
+  add_test(NAME ${name}_long COMMAND ${name} "[long]")
+  set_tests_properties(${name}_long PROPERTIES LABELS long TIMEOUT 7200)
+endfunction()
+
+file(GLOB _families LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(_dir ${_families})
+  if(IS_DIRECTORY ${_dir})
+    file(GLOB _sources CONFIGURE_DEPENDS ${_dir}/*.cpp)
+    if(_sources)
+      get_filename_component(_family ${_dir} NAME)
+      fluidbed_add_test_executable(unit_${_family} ${_sources})
+    endif()
+  endif()
+endforeach()
+
+file(GLOB _physics CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp)
+foreach(_src ${_physics})
+  get_filename_component(_name ${_src} NAME_WE)
+  fluidbed_add_test_executable(physics_${_name} ${_src})
+endforeach()
+
+# Every public header compiles on its own: one translation unit per header.
+file(GLOB_RECURSE _headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     ${PROJECT_SOURCE_DIR}/include/fluidbed/*.hpp)
+set(_header_tus)
+foreach(_h ${_headers})
+  string(MAKE_C_IDENTIFIER ${_h} _id)
+  set(_tu ${CMAKE_CURRENT_BINARY_DIR}/header_check/${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_tu} CONTENT "#include <${_h}>\n#include <${_h}>\n")
+  list(APPEND _header_tus ${_tu})
+endforeach()
+add_library(fluidbed_header_check OBJECT ${_header_tus})
+target_link_libraries(fluidbed_header_check PRIVATE fluidbed_private)
+
+# The installed package works for a consumer: install to a scratch prefix, then
+# configure and build tests/consumer against it with find_package(fluidbed).
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DFLUIDBED_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_scratch
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)

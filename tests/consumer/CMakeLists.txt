@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(fluidbed_consumer LANGUAGES CXX)
+find_package(fluidbed 0.1 REQUIRED)
+add_executable(fluidbed_consumer main.cpp)
+target_link_libraries(fluidbed_consumer PRIVATE fluidbed::fluidbed)
