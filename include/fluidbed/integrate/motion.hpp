@@ -17,24 +17,34 @@ class MultistepMotion {
  public:
   static constexpr const char* name = Order == 3 ? "AB3" : (Order == 2 ? "AB2" : (Order == 1 ? "AB1" : "AB4"));
   static constexpr int order = Order;
+  static constexpr bool forces_after_drift = false;  // forces are evaluated at (x_n, v_n)
 
-  void resize(Index values) {
+  // `values` = 3N translational values; `spin_values` = 3N when rotation is integrated, else 0.
+  void resize(Index values, Index spin_values = 0) {
     position_.resize(values);
     velocity_.resize(values);
+    spin_.resize(spin_values);
   }
   void reset() {
     position_.reset();
     velocity_.reset();
+    spin_.reset();
   }
   void before_forces(real*, real*, const real*, Index, real) {}
   void after_forces(real* x, real* v, const real* a, Index, real dt) {
     position_.advance(x, v, dt);  // uses v_n: must come before the velocity update
     velocity_.advance(v, a, dt);
   }
+  // First-order block (angular velocity from angular acceleration), same scheme.
+  void spin_before_forces(real*, const real*, Index, real) {}
+  void spin_after_forces(real* w, const real* alpha, Index, real dt) { spin_.advance(w, alpha, dt); }
   void permute(const std::vector<Index>& new_to_old, int components) {
     position_.permute(new_to_old, components);
     velocity_.permute(new_to_old, components);
+    if (spin_.size() > 0) spin_.permute(new_to_old, components);
   }
+  AdamsBashforth<Order>& spin_history() { return spin_; }
+  const AdamsBashforth<Order>& spin_history() const { return spin_; }
   AdamsBashforth<Order>& position_history() { return position_; }
   AdamsBashforth<Order>& velocity_history() { return velocity_; }
   const AdamsBashforth<Order>& position_history() const { return position_; }
@@ -43,6 +53,7 @@ class MultistepMotion {
  private:
   AdamsBashforth<Order> position_;
   AdamsBashforth<Order> velocity_;
+  AdamsBashforth<Order> spin_;
 };
 
 using AB3Motion = MultistepMotion<3>;
@@ -53,7 +64,8 @@ class VelocityVerletMotion {
  public:
   static constexpr const char* name = "velocity-Verlet";
   static constexpr int order = 2;
-  void resize(Index) {}
+  static constexpr bool forces_after_drift = true;  // needs a_0 before the first step
+  void resize(Index, Index = 0) {}
   void reset() {}
   void before_forces(real* x, real* v, const real* a, Index n, real dt) {
     const real half = 0.5 * dt;
@@ -66,6 +78,11 @@ class VelocityVerletMotion {
     const real half = 0.5 * dt;
     for (Index i = 0; i < n; ++i) v[i] += half * a[i];
   }
+  void spin_before_forces(real* w, const real* alpha, Index n, real dt) {
+    const real half = 0.5 * dt;
+    for (Index i = 0; i < n; ++i) w[i] += half * alpha[i];
+  }
+  void spin_after_forces(real* w, const real* alpha, Index n, real dt) { spin_before_forces(w, alpha, n, dt); }
   void permute(const std::vector<Index>&, int) {}
 };
 
@@ -73,7 +90,8 @@ class ExplicitEulerMotion {
  public:
   static constexpr const char* name = "explicit-Euler";
   static constexpr int order = 1;
-  void resize(Index) {}
+  static constexpr bool forces_after_drift = false;
+  void resize(Index, Index = 0) {}
   void reset() {}
   void before_forces(real*, real*, const real*, Index, real) {}
   void after_forces(real* x, real* v, const real* a, Index n, real dt) {
@@ -81,6 +99,10 @@ class ExplicitEulerMotion {
       x[i] += dt * v[i];
       v[i] += dt * a[i];
     }
+  }
+  void spin_before_forces(real*, const real*, Index, real) {}
+  void spin_after_forces(real* w, const real* alpha, Index n, real dt) {
+    for (Index i = 0; i < n; ++i) w[i] += dt * alpha[i];
   }
   void permute(const std::vector<Index>&, int) {}
 };
