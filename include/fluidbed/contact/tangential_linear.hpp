@@ -1,0 +1,65 @@
+// Linear tangential spring-dashpot with the Coulomb limit, the tangential partner of the
+// linear spring-dashpot normal force (Cundall & Strack 1979; SPEC §5.4 for the history):
+//   k_t = r k_s  (r = stiffness_ratio, k_s the normal secant stiffness: k for NormalHooke)
+//   eta_t = 2 zeta(e) sqrt(m* k_t)   (the normal LSD dashpot's form; 0 when dashpot = false)
+//   F_t = -k_t xi - eta_t v_t,  |F_t| <= mu |F_n|, xi rotated into the tangent plane each step.
+// r = 2/7 (default) gives a sphere on a wall the same tangential and normal oscillation
+// periods (tangential mass (2/7) m). Units: k [N m^-1], eta_t [N s m^-1], F_t [N] on i.
+// Tested in tests/unit/contact/tangential_test.cpp.
+#pragma once
+
+#include <fluidbed/contact/geometry.hpp>
+#include <fluidbed/contact/restitution.hpp>
+#include <fluidbed/contact/tangential_spring.hpp>
+#include <fluidbed/core/error.hpp>
+#include <fluidbed/particles/material.hpp>
+
+#include <cmath>
+
+namespace fluidbed::contact {
+
+struct TangentialLinear {
+  static constexpr bool enabled = true;
+  static constexpr int history_size = 3;  // xi [m]
+  static constexpr bool needs_contact_radius = false;
+
+  struct Params {
+    real stiffness_ratio = 2.0 / 7.0;  // k_t / k_n [-]
+    bool dashpot = true;               // eta_t = 2 zeta(e) sqrt(m* k_t), else 0
+    void validate() const { require_positive("TangentialLinear.stiffness_ratio", stiffness_ratio); }
+  };
+  struct Coefficients {
+    real stiffness_ratio = 0.0;  // k_t / k_s [-]
+    real dashpot_factor = 0.0;   // eta_t / sqrt(m* k_s) = 2 zeta sqrt(r) [-]
+    real friction = 0.0;         // mu [-]
+  };
+
+  TangentialLinear() = default;
+  explicit TangentialLinear(const Params& p) : params(p) { params.validate(); }
+
+  Coefficients coefficients(const particles::PairMaterial& pair) const {
+    params.validate();
+    require_non_negative("pair friction", pair.friction);
+    Coefficients c;
+    c.stiffness_ratio = params.stiffness_ratio;
+    c.dashpot_factor =
+        params.dashpot ? 2.0 * damping_ratio_from_restitution(pair.restitution) * std::sqrt(params.stiffness_ratio) : 0.0;
+    c.friction = pair.friction;
+    return c;
+  }
+
+  Vec3 force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c, real* history,
+             real dt) const {
+    TangentialSpring spring;
+    spring.normal = g.normal;
+    spring.velocity = tangential_velocity(g);
+    spring.stiffness = c.stiffness_ratio * normal.secant_stiffness;
+    spring.damping = c.dashpot_factor * std::sqrt(g.effective_mass * normal.secant_stiffness);
+    spring.force_limit = c.friction * std::abs(normal.force);
+    return tangential_spring_force(spring, history, dt);
+  }
+
+  Params params;
+};
+
+}  // namespace fluidbed::contact

@@ -1,0 +1,105 @@
+// Building a settled bed fast while keeping the production physics (SPEC §14): particles on a
+// jittered simple-cubic lattice (mechanically unstable, so it collapses into a disordered
+// packing) are settled in two stages with a documented, temporary speed-up: (1) gravity
+// scaled by `gravity_factor` (the collapse is sqrt(gravity_factor) faster) with the
+// restitution lowered to `restitution`; (2) normal gravity, same low restitution, until at
+// rest. Stiffness and dt stay those of production: softening the contacts and stiffening them
+// afterwards releases the stored elastic energy and blows the bed apart (measured: rms speed
+// 0.37 m/s after a x100 stiffening). The production engine then starts from rest with
+// contacts at their elastic equilibrium, which does not depend on the restitution.
+// Tested in tests/physics/dem_settling_test.cpp.
+#pragma once
+
+#include <fluidbed/io/progress.hpp>
+#include <fluidbed/particles/packing.hpp>
+#include <fluidbed/scene/dem_engine.hpp>
+#include <fluidbed/scene/settle.hpp>
+
+#include <cmath>
+
+namespace fluidbed::scene {
+
+struct BedBuildParams {
+  search::Domain domain;                  // particle box (gravity along -y)
+  real fill_height = 0.0;                 // [m] lattice region height above domain.lower.y (0: whole box)
+  Index count = 0;
+  real mean_diameter = 150e-6;            // [m]
+  real diameter_half_width = 6.25e-6;     // [m] uniform diameters in [mean - hw, mean + hw]
+  real lattice_spacing_factor = 1.05;     // lattice spacing / max diameter (>= 1)
+  std::uint64_t seed = 1;
+  particles::Material material = particles::paper_material();
+  real dt = 3.25e-7;                      // production time step [s]
+  Vec3 gravity = Vec3(0.0, -standard_gravity, 0.0);
+  // Temporary settle-stage speed-ups (reported by the drivers; 1 / material value = none).
+  real gravity_factor = 10.0;
+  real restitution = 0.3;
+  SettleParams fast{0.1, 0.004, 2e-2, 500};    // the accelerated collapse
+  SettleParams relax{0.05, 0.001, 2e-3, 500};  // normal gravity, low restitution
+
+  void validate() const {
+    domain.validate();
+    require_non_negative("fill_height", fill_height);
+    require_positive("particle count", static_cast<double>(count));
+    require_positive("mean_diameter", mean_diameter);
+    require_in_range("diameter_half_width", diameter_half_width, 0.0, mean_diameter, false, true);
+    require_in_range("lattice_spacing_factor", lattice_spacing_factor, 1.0, 3.0);
+    material.validate("material");
+    require_positive("dt", dt);
+    require_in_range("gravity_factor", gravity_factor, 1.0, 1000.0);
+    require_in_range("settle restitution", restitution, 0.0, 1.0, true, false);
+    fast.validate();
+    relax.validate();
+  }
+};
+
+struct BedBuildReport {
+  SettleResult fast, relax;
+  long long steps = 0;
+};
+
+template <class Recipe>
+particles::ParticleStore build_settled_bed(const BedBuildParams& p, io::Progress& progress, BedBuildReport* report = nullptr) {
+  p.validate();
+  particles::PackingParams pack;
+  pack.lower = p.domain.lower;
+  pack.upper = p.domain.upper;
+  if (p.fill_height > 0.0) pack.upper[1] = p.domain.lower[1] + p.fill_height;
+  pack.count = p.count;
+  pack.mean_diameter = p.mean_diameter;
+  pack.diameter_half_width = p.diameter_half_width;
+  pack.lattice = particles::Lattice::simple_cubic;
+  pack.lattice_spacing = p.lattice_spacing_factor * (p.mean_diameter + p.diameter_half_width);
+  pack.seed = p.seed;
+  const particles::Packing packing = particles::lattice_packing(pack);
+
+  particles::ParticleStore store;
+  store.resize(p.count);
+  for (Index i = 0; i < p.count; ++i) store.set_sphere(i, packing.position.col(i), packing.radius(i), p.material.density);
+
+  BedBuildReport local;
+  BedBuildReport& out = report ? *report : local;
+  using Engine = DemEngine<Recipe>;
+  particles::Material lossy = p.material;
+  lossy.restitution = p.restitution;
+  particles::MaterialTable table;
+  table.add(lossy);
+  typename Engine::Params params;
+  params.dt = p.dt;
+  params.gravity = p.gravity * p.gravity_factor;
+  {
+    Engine engine(store, table, p.domain, params);
+    out.fast = settle(engine, p.fast, progress, "settle (x" + std::to_string(p.gravity_factor) + " g)");
+    out.steps += out.fast.steps;
+    store = engine.particles();
+  }
+  params.gravity = p.gravity;
+  Engine engine(store, table, p.domain, params);
+  out.relax = settle(engine, p.relax, progress, "settle (1 g)");
+  out.steps += out.relax.steps;
+  store = engine.particles();
+  store.velocity.setZero();
+  store.angular_velocity.setZero();
+  return store;
+}
+
+}  // namespace fluidbed::scene

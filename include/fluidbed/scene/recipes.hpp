@@ -1,0 +1,41 @@
+// Named recipes: the policy sets that drivers instantiate. A recipe is a struct of aliases;
+// only drivers and tests name concrete scenes (never the full product of policies).
+#pragma once
+
+#include <fluidbed/contact/contact_model.hpp>
+#include <fluidbed/integrate/motion.hpp>
+#include <fluidbed/search/verlet_list.hpp>
+
+namespace fluidbed::scene {
+
+// The paper's particles: Hertz + Tsuji damping + Mindlin–Tsuji friction, Verlet list, AB3, box walls.
+struct PaperDemRecipe {
+  using contact_model = contact::HertzMindlinTsuji;
+  using broad_phase = search::VerletList;
+  using motion = integrate::AB3Motion;
+  static constexpr bool walls = true;
+};
+
+// The same without friction: no contact history and no rotation are stored or integrated.
+struct FrictionlessDemRecipe {
+  using contact_model = contact::HertzFrictionless;
+  using broad_phase = search::VerletList;
+  using motion = integrate::AB3Motion;
+  static constexpr bool walls = true;
+};
+
+// Swap one policy of a recipe (e.g. the integrator) without writing a new recipe.
+template <class Base, class Motion>
+struct WithMotion : Base {
+  using motion = Motion;
+};
+template <class Base, class ContactModel>
+struct WithContactModel : Base {
+  using contact_model = ContactModel;
+};
+template <class Base, bool Walls>
+struct WithWalls : Base {
+  static constexpr bool walls = Walls;
+};
+
+}  // namespace fluidbed::scene

@@ -1,0 +1,48 @@
+// HistorySnapshot: history keyed by particle ids survives a reorder and a new list layout.
+#include <fluidbed/scene/contact_history.hpp>
+
+#include <catch2/catch.hpp>
+
+using fluidbed::Index;
+using fluidbed::real;
+using fluidbed::scene::HistorySnapshot;
+
+TEST_CASE("history follows particle ids across a reorder and a rebuilt list", "[scene]") {
+  // Old layout: particles at indices 0,1,2 have ids 10,11,12; pairs (0,1) and (1,2) with history.
+  const std::vector<Index> ids_old{10, 11, 12};
+  const std::vector<Index> offsets_old{0, 1, 2, 2};
+  const std::vector<std::int32_t> neighbors_old{1, 2};
+  const std::vector<real> history_old{1, 2, 3, 4, 5, 6};
+  HistorySnapshot<3> snap;
+  snap.capture(offsets_old, neighbors_old, history_old, ids_old);
+  CHECK(snap.size() == 2);
+  real out[3];
+  // Pair (ids 11, 10) in the other order finds the history of (10, 11).
+  snap.restore(11, 10, out);
+  CHECK(out[0] == 1);
+  CHECK(out[2] == 3);
+  snap.restore(12, 11, out);
+  CHECK(out[1] == 5);
+  // A pair that never touched gets zeros.
+  snap.restore(10, 12, out);
+  CHECK(out[0] == 0);
+  CHECK(out[1] == 0);
+  CHECK(out[2] == 0);
+}
+
+TEST_CASE("zero history is not stored, and wall keys are not read as particles", "[scene]") {
+  const std::vector<Index> ids{5, 7};
+  const std::vector<Index> offsets{0, 2, 3};
+  const std::vector<std::int32_t> walls{0, 3, 3};  // particle 5 near walls 0 and 3, particle 7 near wall 3
+  const std::vector<real> history{0, 0, 0, 1, 1, 1, 2, 2, 2};
+  HistorySnapshot<3> snap;
+  snap.capture(offsets, walls, history, ids, false);
+  CHECK(snap.size() == 2);  // the all-zero entry (5, wall 0) is dropped
+  real out[3];
+  snap.restore(5, 3, out, false);
+  CHECK(out[0] == 1);
+  snap.restore(7, 3, out, false);
+  CHECK(out[0] == 2);
+  snap.restore(3, 7, out, false);  // directed: (wall 3, particle 7) is not (7, wall 3) reversed
+  CHECK(out[0] == 0);
+}
