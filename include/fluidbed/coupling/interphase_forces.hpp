@@ -1,0 +1,143 @@
+// The interphase force kernel of model A, written once for every drag law (SPEC §3.1, §4, §0 #5, #6).
+// For each particle p with transfer weights w_pc (voidage/transfer_weights.hpp):
+//   gas at the particle:  eps_p = 1 - sum_c w_pc (1 - eps_c),  rho_p, u_p, grad p_p = sum_c w_pc (.)_c
+//   Re_p     = rho_p d eps_p |u_p - v_p| / mu                        (superficial, drag/reynolds.hpp)
+//   f_drag   = V_p beta (u_p - v_p)/(1 - eps_p) = 3 pi mu d eps_p F(eps_p, Re_p) (u_p - v_p)   [N]
+//   f_press  = -V_p grad p_p                                           [N]  (model A buoyancy)
+//   particle_force(:, p)      += f_drag + f_press
+//   cell_force_density(:, c)  += -w_pc f_drag / V_cell                 [N m^-3]
+// cell_force_density is the force per unit volume the particles exert on the gas: add it to the
+// gas momentum rate (it is -S of SPEC eq. 5, S = (1/V_cell) sum f_drag). Because the reaction uses
+// the same weights as the sampling, sum_p f_drag + V_cell sum_c cell_force_density = 0 to round-off.
+// Writing f_drag through F (not beta/(1-eps)) keeps it finite at eps -> 1 (an isolated particle).
+// The gas solver adds the -eps grad p of model A itself; the pressure force is never spread.
+// Tested in tests/unit/coupling/interphase_forces_test.cpp (momentum balance, sampling, parts) and
+// tests/physics/{terminal_velocity,minimum_fluidization}_test.cpp (settling, force partition).
+#pragma once
+
+#include <fluidbed/core/constants.hpp>
+#include <fluidbed/core/error.hpp>
+#include <fluidbed/core/types.hpp>
+#include <fluidbed/drag/reynolds.hpp>
+#include <fluidbed/voidage/transfer_weights.hpp>
+
+#include <string>
+
+namespace fluidbed::coupling {
+
+// Views of the gas state, one entry per grid cell (the gas solver's arrays; not owned).
+struct GasAtCells {
+  const ArrayX* voidage = nullptr;              // eps [-], in (0, 1]
+  const ArrayX* density = nullptr;              // rho_g [kg m^-3]
+  const Matrix3X* velocity = nullptr;           // interstitial u [m s^-1]
+  const Matrix3X* pressure_gradient = nullptr;  // grad p [Pa m^-1]
+  real viscosity = 1.8e-5;                      // mu [Pa s]
+  real cell_volume = 0.0;                       // V_cell [m^3]
+
+  Index cell_count() const { return voidage ? voidage->size() : 0; }
+  void validate() const {
+    if (!voidage || !density || !velocity || !pressure_gradient)
+      throw InvalidParameter("GasAtCells field pointer", 0.0, "non-null voidage, density, velocity, pressure_gradient");
+    const Index cells = voidage->size();
+    auto same = [&](const char* name, Index n) {
+      if (n != cells) throw InvalidParameter(name, static_cast<double>(n), "the cell count " + std::to_string(cells));
+    };
+    same("GasAtCells.density size", density->size());
+    same("GasAtCells.velocity columns", velocity->cols());
+    same("GasAtCells.pressure_gradient columns", pressure_gradient->cols());
+    require_positive("GasAtCells.viscosity", viscosity);
+    require_positive("GasAtCells.cell_volume", cell_volume);
+  }
+};
+
+// Per-particle parts of the coupling force, for tests and diagnostics (filled when requested).
+struct ParticleCouplingParts {
+  Matrix3X drag;               // f_drag [N]
+  Matrix3X pressure_gradient;  // -V_p grad p [N]
+  ArrayX voidage;              // eps at the particle [-]
+  ArrayX reynolds;             // superficial Re [-]
+  ArrayX drag_coefficient;     // K = V_p beta/(1 - eps) [kg s^-1], f_drag = K (u - v)
+  Matrix3X gas_velocity;       // u at the particle [m s^-1]
+
+  void resize(Index n) {
+    drag.resize(3, n);
+    pressure_gradient.resize(3, n);
+    voidage.resize(n);
+    reynolds.resize(n);
+    drag_coefficient.resize(n);
+    gas_velocity.resize(3, n);
+  }
+};
+
+template <class DragLaw>
+class InterphaseForces {
+ public:
+  using drag_law = DragLaw;
+
+  InterphaseForces() = default;
+  explicit InterphaseForces(const DragLaw& law) : law_(law) {}
+  const DragLaw& law() const { return law_; }
+
+  // Adds the drag and pressure-gradient forces to particle_force (3 x N, N particles) and the
+  // drag reaction to cell_force_density (3 x C, C cells); both must be sized and are not zeroed.
+  void apply(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
+             const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density,
+             ParticleCouplingParts* parts = nullptr) const {
+    gas.validate();
+    const Index n = weights.particle_count();
+    const Index cells = gas.cell_count();
+    check_count("particle_velocity columns", particle_velocity.cols(), n);
+    check_count("radius size", radius.size(), n);
+    check_count("particle_force columns", particle_force.cols(), n);
+    check_count("cell_force_density columns", cell_force_density.cols(), cells);
+    for (const Index c : weights.cells)
+      if (c < 0 || c >= cells) throw InvalidParameter("transfer weight cell", static_cast<double>(c), "[0, cell count)");
+    if (parts) parts->resize(n);
+    const ArrayX& eps_c = *gas.voidage;
+    const ArrayX& rho_c = *gas.density;
+    const Matrix3X& u_c = *gas.velocity;
+    const Matrix3X& grad_p_c = *gas.pressure_gradient;
+    const real mu = gas.viscosity;
+    const real inv_cell_volume = 1.0 / gas.cell_volume;
+    for (Index p = 0; p < n; ++p) {
+      const Index k0 = weights.begin(p), k1 = weights.end(p);
+      real solids = 0.0, rho = 0.0;
+      Vec3 u = Vec3::Zero(), grad_p = Vec3::Zero();
+      for (Index k = k0; k < k1; ++k) {
+        const Index c = weights.cell(k);
+        const real w = weights.weight(k);
+        solids += w * (1.0 - eps_c(c));
+        rho += w * rho_c(c);
+        u += w * u_c.col(c);
+        grad_p += w * grad_p_c.col(c);
+      }
+      const real eps = 1.0 - solids;
+      const real d = 2.0 * radius(p);
+      const real volume = (pi / 6.0) * d * d * d;
+      const Vec3 slip = u - particle_velocity.col(p);
+      const real re = drag::superficial_reynolds(rho, d, eps, slip.norm(), mu);
+      const real coefficient = 3.0 * pi * mu * d * eps * law_.normalized_drag(eps, re);
+      const Vec3 f_drag = coefficient * slip;
+      const Vec3 f_pressure = -volume * grad_p;
+      particle_force.col(p) += f_drag + f_pressure;
+      for (Index k = k0; k < k1; ++k)
+        cell_force_density.col(weights.cell(k)) -= (weights.weight(k) * inv_cell_volume) * f_drag;
+      if (parts) {
+        parts->drag.col(p) = f_drag;
+        parts->pressure_gradient.col(p) = f_pressure;
+        parts->voidage(p) = eps;
+        parts->reynolds(p) = re;
+        parts->drag_coefficient(p) = coefficient;
+        parts->gas_velocity.col(p) = u;
+      }
+    }
+  }
+
+ private:
+  static void check_count(const char* name, Index got, Index want) {
+    if (got != want) throw InvalidParameter(name, static_cast<double>(got), "exactly " + std::to_string(want));
+  }
+  DragLaw law_{};
+};
+
+}  // namespace fluidbed::coupling

@@ -1,0 +1,49 @@
+// Beetstra, van der Hoef & Kuipers (2007) drag for monodisperse arrays, the paper's choice (SPEC §4).
+//   F(phi, Re) = 10 phi/(1-phi)^2 + (1-phi)^2 (1 + 1.5 sqrt(phi))
+//              + 0.413 Re/(24 (1-phi)^2) [1/(1-phi) + 3 phi (1-phi) + 8.4 Re^-0.343]
+//                                        / [1 + 10^(3 phi) Re^(-(1+4 phi)/2)]
+//   beta = 18 mu eps (1-eps) F / d^2,  f_d = 3 pi mu d eps F (u - v),  phi = 1 - eps, Re superficial
+// (Beetstra, van der Hoef & Kuipers 2007, AIChE J. 53:489, eq. 16; the first two terms are the
+// low-Re fit of van der Hoef et al. 2005, JFM 528:233.) The paper's eqs. 7–9 are this law
+// garbled (SPEC §0 #3, #4). The inertial term is 0 at Re = 0 exactly: for Re <= 1 it is
+// evaluated multiplied through by Re^((1+4 phi)/2), which leaves only positive powers of Re.
+// At eps -> 1, Re -> 0: F -> 1 (isolated Stokes sphere).
+// Units: beta [kg m^-3 s^-1]; the force on the particle points along u - v.
+// Tested in tests/unit/drag/drag_laws_test.cpp (SPEC §4 table and F column) and SPEC §11 U_mf.
+#pragma once
+
+#include <fluidbed/drag/reynolds.hpp>
+
+#include <cmath>
+
+namespace fluidbed::drag {
+
+struct Beetstra {
+  static constexpr const char* name = "Beetstra";
+  struct Params {
+    void validate() const {}
+  };
+  Beetstra() = default;
+  explicit Beetstra(const Params& p) { p.validate(); }
+
+  real normalized_drag(real eps, real Re) const {
+    check_drag_arguments(eps, Re);
+    const real phi = 1.0 - eps;
+    const real eps2 = eps * eps;
+    const real viscous = 10.0 * phi / eps2 + eps2 * (1.0 + 1.5 * std::sqrt(phi));
+    const real bracket = 1.0 / eps + 3.0 * phi * eps;
+    const real exponent = 0.5 * (1.0 + 4.0 * phi);
+    const real hindrance = std::pow(10.0, 3.0 * phi);
+    real inertial;  // Re [..] / [..] of eq. 16
+    if (Re > 1.0) {
+      inertial = Re * (bracket + 8.4 * std::pow(Re, -0.343)) / (1.0 + hindrance * std::pow(Re, -exponent));
+    } else {
+      const real re_p = std::pow(Re, exponent);
+      inertial = (bracket * Re * re_p + 8.4 * std::pow(Re, 0.657 + exponent)) / (re_p + hindrance);
+    }
+    return viscous + 0.413 / (24.0 * eps2) * inertial;
+  }
+  real dimensionless_beta(real eps, real Re) const { return 18.0 * eps * (1.0 - eps) * normalized_drag(eps, Re); }
+};
+
+}  // namespace fluidbed::drag

@@ -1,0 +1,157 @@
+// Interphase force kernel (coupling/interphase_forces.hpp), one contract over every drag law:
+// exact momentum balance between particles and gas, the sampled gas state, model A forces
+// computed independently here, accumulation, and input checks.
+#include <fluidbed/coupling/interphase_forces.hpp>
+#include <fluidbed/drag/drag_law.hpp>
+#include <fluidbed/voidage/exact_overlap.hpp>
+#include <fluidbed/voidage/voidage_field.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace fluidbed;
+using namespace fluidbed::coupling;
+using fluid::Grid;
+
+namespace {
+
+struct Scene {
+  Grid grid;
+  Matrix3X position, velocity;
+  ArrayX radius;
+  voidage::TransferWeights weights;
+  ArrayX eps, rho;
+  Matrix3X u, grad_p;
+  GasAtCells gas() const { return GasAtCells{&eps, &rho, &u, &grad_p, 1.8e-5, grid.cell_volume()}; }
+};
+
+// Random particles on a 3-D grid with one periodic axis, the voidage from their exact overlap,
+// random gas velocity, density and pressure gradient per cell.
+Scene random_scene(unsigned seed, Index n = 300) {
+  Scene s;
+  s.grid.cells = {6, 5, 4};
+  s.grid.spacing = Vec3(0.45e-3, 0.6e-3, 0.5e-3);
+  s.grid.periodic = {true, false, false};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1), sym(-1, 1);
+  s.position.resize(3, n);
+  s.velocity.resize(3, n);
+  s.radius.resize(n);
+  for (Index p = 0; p < n; ++p) {
+    s.radius(p) = 60e-6 + 30e-6 * u01(rng);
+    for (int a = 0; a < 3; ++a) s.position(a, p) = s.grid.origin[a] + s.grid.extent()[a] * u01(rng);
+    s.velocity.col(p) = 0.05 * Vec3(sym(rng), sym(rng), sym(rng));
+  }
+  voidage::ExactOverlap{}.build(s.grid, s.position, s.radius, s.weights);
+  voidage::voidage_field(s.grid, s.weights, voidage::sphere_volumes(s.radius), s.eps);
+  const Index cells = s.grid.cell_count();
+  s.rho.resize(cells);
+  s.u.resize(3, cells);
+  s.grad_p.resize(3, cells);
+  for (Index c = 0; c < cells; ++c) {
+    s.rho(c) = 1.13 * (1 + 0.01 * sym(rng));
+    s.u.col(c) = Vec3(0.02 * sym(rng), 0.1 + 0.05 * sym(rng), 0.02 * sym(rng));
+    s.grad_p.col(c) = Vec3(50 * sym(rng), -5900 + 200 * sym(rng), 50 * sym(rng));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEMPLATE_LIST_TEST_CASE("interphase forces: momentum balance and model A forces", "[coupling]", drag::AllDragLaws) {
+  INFO(TestType::name);
+  const Scene s = random_scene(5);
+  const Index n = s.radius.size(), cells = s.grid.cell_count();
+  for (Index c = 0; c < cells; ++c) REQUIRE(s.eps(c) > 0.5);  // a dilute random scene, no floor involved
+  const InterphaseForces<TestType> kernel;
+  Matrix3X force = Matrix3X::Zero(3, n), cell_force = Matrix3X::Zero(3, cells);
+  ParticleCouplingParts parts;
+  kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, cell_force, &parts);
+
+  // Momentum: sum_p f_drag + V_cell sum_c cell_force_density = 0 to round-off. Each particle's
+  // reaction is -w f over cells with sum w = 1 (to 1e-16), so the residual is ~1e-16 of the
+  // summed magnitudes; 1e-13 leaves room for the 300-term sums.
+  Vec3 particles = Vec3::Zero(), gas = Vec3::Zero();
+  double magnitude = 0.0;
+  for (Index p = 0; p < n; ++p) {
+    particles += parts.drag.col(p);
+    magnitude += parts.drag.col(p).norm();
+  }
+  for (Index c = 0; c < cells; ++c) gas += cell_force.col(c) * s.grid.cell_volume();
+  CHECK((particles + gas).norm() <= 1e-13 * magnitude);
+  CHECK(magnitude > 0.0);
+
+  // Each particle's forces, recomputed here from the weights and SPEC §3.1/§4 by hand.
+  const TestType law{};
+  for (Index p = 0; p < n; ++p) {
+    double solids = 0, rho = 0;
+    Vec3 u = Vec3::Zero(), gp = Vec3::Zero();
+    for (Index k = s.weights.begin(p); k < s.weights.end(p); ++k) {
+      const Index c = s.weights.cell(k);
+      const double w = s.weights.weight(k);
+      solids += w * (1 - s.eps(c));
+      rho += w * s.rho(c);
+      u += w * s.u.col(c);
+      gp += w * s.grad_p.col(c);
+    }
+    const double eps = 1 - solids, d = 2 * s.radius(p), vp = M_PI * d * d * d / 6;
+    const Vec3 slip = u - s.velocity.col(p);
+    const double re = rho * d * eps * slip.norm() / 1.8e-5;
+    // f = V_p beta (u - v)/(1 - eps) with beta = beta* mu/d^2 (SPEC §3.1 "drag force on one particle").
+    const Vec3 f_drag = vp * drag::beta(law, eps, re, 1.8e-5, d) * slip / (1 - eps);
+    CHECK((parts.drag.col(p) - f_drag).norm() <= 1e-12 * f_drag.norm());
+    CHECK((parts.pressure_gradient.col(p) + vp * gp).norm() <= 1e-14 * (vp * gp).norm());
+    CHECK((force.col(p) - parts.drag.col(p) - parts.pressure_gradient.col(p)).norm() <= 1e-15 * force.col(p).norm());
+    CHECK(parts.voidage(p) == Approx(eps).epsilon(1e-15));
+    CHECK(parts.reynolds(p) == Approx(re).epsilon(1e-13));
+  }
+}
+
+TEST_CASE("interphase forces accumulate and sample a uniform gas exactly", "[coupling]") {
+  Scene s = random_scene(9, 50);
+  s.eps.setConstant(0.4);
+  s.rho.setConstant(1.13);
+  s.u.colwise() = Vec3(0.0, 0.02, 0.0);
+  s.grad_p.colwise() = Vec3(0.0, -5890.0, 0.0);
+  s.velocity.setZero();
+  const InterphaseForces<drag::Beetstra> kernel;
+  const Index n = s.radius.size(), cells = s.grid.cell_count();
+  Matrix3X force = Matrix3X::Constant(3, n, 1.0), cell_force = Matrix3X::Constant(3, cells, 2.0);
+  ParticleCouplingParts parts;
+  kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, cell_force, &parts);
+  for (Index p = 0; p < n; ++p) {
+    const double d = 2 * s.radius(p);
+    CHECK(parts.voidage(p) == Approx(0.4).epsilon(1e-15));
+    CHECK((parts.gas_velocity.col(p) - Vec3(0, 0.02, 0)).norm() < 1e-17);
+    // Pressure-gradient force is -V_p grad p: buoyancy-like, along +y here.
+    CHECK(parts.pressure_gradient(1, p) == Approx(M_PI * d * d * d / 6 * 5890.0).epsilon(1e-14));
+    CHECK(force(0, p) == Approx(1.0).epsilon(1e-14));  // added to what was there
+  }
+  double spread = 0.0;
+  for (Index c = 0; c < cells; ++c) spread += (cell_force(1, c) - 2.0) * s.grid.cell_volume();
+  double drag = 0.0;
+  for (Index p = 0; p < n; ++p) drag += parts.drag(1, p);
+  CHECK(spread == Approx(-drag).epsilon(1e-13));
+}
+
+TEST_CASE("interphase forces reject bad input", "[coupling]") {
+  Scene s = random_scene(3, 20);
+  const InterphaseForces<drag::WenYu> kernel;
+  const Index n = s.radius.size(), cells = s.grid.cell_count();
+  Matrix3X force = Matrix3X::Zero(3, n), cell_force = Matrix3X::Zero(3, cells);
+  GasAtCells gas = s.gas();
+  gas.viscosity = 0.0;
+  CHECK_THROWS_AS(kernel.apply(s.weights, gas, s.velocity, s.radius, force, cell_force), InvalidParameter);
+  gas = s.gas();
+  gas.density = nullptr;
+  CHECK_THROWS_AS(kernel.apply(s.weights, gas, s.velocity, s.radius, force, cell_force), InvalidParameter);
+  Matrix3X short_force = Matrix3X::Zero(3, n - 1);
+  CHECK_THROWS_AS(kernel.apply(s.weights, s.gas(), s.velocity, s.radius, short_force, cell_force), InvalidParameter);
+  Matrix3X short_cells = Matrix3X::Zero(3, cells - 1);
+  CHECK_THROWS_AS(kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, short_cells), InvalidParameter);
+  // A gas voidage outside (0, 1] reaches the drag law, which refuses it (no clamping).
+  s.eps.setConstant(1.5);
+  CHECK_THROWS_AS(kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, cell_force), InvalidParameter);
+}
