@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   opt.add_real("restitution", 0.986, "-", "coefficient of normal restitution", 1e-3, 1.0);
   opt.add_real("friction", 0.1, "-", "friction coefficient", 0.0, 10.0);
   opt.add_real("dt", 3.25e-7, "s", "time step", 1e-12, 1e-3);
-  opt.add_real("settle-gravity-factor", 10.0, "-", "temporary gravity multiplier of the collapse stage", 1.0, 1000.0);
+  opt.add_real("settle-gravity-factor", 30.0, "-", "temporary gravity multiplier of the collapse stage", 1.0, 1000.0);
   opt.add_real("settle-restitution", 0.3, "-", "temporary restitution while settling", 1e-3, 1.0);
   opt.add_int("seed", 1, "random seed of the initial placement", 0);
   opt.add_int("threads", 1, "OpenMP threads", 1, 256);

@@ -3,7 +3,9 @@
 // packing) are settled in two stages with a documented, temporary speed-up: (1) gravity
 // scaled by `gravity_factor` (the collapse is sqrt(gravity_factor) faster) with the
 // restitution lowered to `restitution`; (2) normal gravity, same low restitution, until at
-// rest. Stiffness and dt stay those of production: softening the contacts and stiffening them
+// rest. Both stages add a background drag -m v / damping_time on every particle, standing in
+// for the gas the paper settles in (SPEC §14: drag damps a dense bed within a few ms), so the
+// collapsing packing does not ring as a granular gas. Stiffness and dt stay those of production: softening the contacts and stiffening them
 // afterwards releases the stored elastic energy and blows the bed apart (measured: rms speed
 // 0.37 m/s after a x100 stiffening). The production engine then starts from rest with
 // contacts at their elastic equilibrium, which does not depend on the restitution.
@@ -25,16 +27,17 @@ struct BedBuildParams {
   Index count = 0;
   real mean_diameter = 150e-6;            // [m]
   real diameter_half_width = 6.25e-6;     // [m] uniform diameters in [mean - hw, mean + hw]
-  real lattice_spacing_factor = 1.05;     // lattice spacing / max diameter (>= 1)
+  real lattice_spacing_factor = 1.0;      // lattice spacing / max diameter (>= 1); 1: solid fraction 0.46
   std::uint64_t seed = 1;
   particles::Material material = particles::paper_material();
   real dt = 3.25e-7;                      // production time step [s]
   Vec3 gravity = Vec3(0.0, -standard_gravity, 0.0);
   // Temporary settle-stage speed-ups (reported by the drivers; 1 / material value = none).
-  real gravity_factor = 10.0;
+  real gravity_factor = 30.0;
   real restitution = 0.3;
-  SettleParams fast{0.1, 0.004, 2e-2, 500};    // the accelerated collapse
-  SettleParams relax{0.05, 0.001, 2e-3, 500};  // normal gravity, low restitution
+  real damping_time = 3e-3;                    // [s] background drag time scale (0: none)
+  SettleParams fast{0.05, 0.004, 2e-2, 500};   // the accelerated collapse
+  SettleParams relax{0.01, 0.001, 2e-3, 500};  // normal gravity, low restitution
 
   void validate() const {
     domain.validate();
@@ -47,6 +50,7 @@ struct BedBuildParams {
     require_positive("dt", dt);
     require_in_range("gravity_factor", gravity_factor, 1.0, 1000.0);
     require_in_range("settle restitution", restitution, 0.0, 1.0, true, false);
+    require_non_negative("settle damping_time", damping_time);
     fast.validate();
     relax.validate();
   }
@@ -55,6 +59,24 @@ struct BedBuildParams {
 struct BedBuildReport {
   SettleResult fast, relax;
   long long steps = 0;
+};
+
+// A DEM engine whose step adds the background drag -m v / damping_time (settle stages only).
+template <class Engine>
+struct DampedSettleStep {
+  Engine& engine;
+  real damping_time;
+  void step() {
+    engine.begin_step();
+    engine.compute_contact_forces();
+    if (damping_time > 0.0) {
+      auto& p = engine.particles();
+      for (Index i = 0; i < p.size(); ++i) p.force.col(i) -= (p.mass(i) / damping_time) * p.velocity.col(i);
+    }
+    engine.finish_step();
+  }
+  real time() const { return engine.time(); }
+  const particles::ParticleStore& particles() const { return engine.particles(); }
 };
 
 template <class Recipe>
@@ -88,13 +110,15 @@ particles::ParticleStore build_settled_bed(const BedBuildParams& p, io::Progress
   params.gravity = p.gravity * p.gravity_factor;
   {
     Engine engine(store, table, p.domain, params);
-    out.fast = settle(engine, p.fast, progress, "settle (x" + std::to_string(p.gravity_factor) + " g)");
+    DampedSettleStep<Engine> damped{engine, p.damping_time};
+    out.fast = settle(damped, p.fast, progress, "settle (x" + std::to_string(p.gravity_factor) + " g)");
     out.steps += out.fast.steps;
     store = engine.particles();
   }
   params.gravity = p.gravity;
   Engine engine(store, table, p.domain, params);
-  out.relax = settle(engine, p.relax, progress, "settle (1 g)");
+  DampedSettleStep<Engine> damped{engine, p.damping_time};
+  out.relax = settle(damped, p.relax, progress, "settle (1 g)");
   out.steps += out.relax.steps;
   store = engine.particles();
   store.velocity.setZero();

@@ -20,6 +20,9 @@ class LinkedCells {
 
   explicit LinkedCells(Params params = {}) : params_(params) { params_.validate(); }
 
+  // Always true: the cells are rebuilt every step (the same query as VerletList::needs_rebuild).
+  bool needs_rebuild(const Matrix3X&, const ArrayX&, const Domain&) const { return true; }
+
   // Always rebuilds; returns true.
   bool update(const Matrix3X& position, const ArrayX& radius, const Domain& domain) {
     build(position, radius, domain);

@@ -40,6 +40,7 @@ TEST_CASE("LinkedCells rebuilds on every update", "[search]") {
   CHECK(cells.update(set.position, set.radius, domain));
   CHECK(cells.update(set.position, set.radius, domain));
   CHECK(cells.build_count() == 2);
+  CHECK(cells.needs_rebuild(set.position, set.radius, domain));
   CHECK(cells.memory_bytes() > 0);
 }
 

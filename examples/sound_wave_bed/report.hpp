@@ -1,0 +1,179 @@
+// Output of the sound_wave_bed driver: checkpoints of the settled bed, VTK snapshots, probes.csv,
+// the standing-wave fit (fit.json), summary.json and the PNG plots.
+#pragma once
+
+#include <fluidbed/analysis/sound_wave_files.hpp>
+#include <fluidbed/analysis/sound_wave_summary.hpp>
+#include <fluidbed/io/checkpoint.hpp>
+#include <fluidbed/io/options.hpp>
+#include <fluidbed/io/vtk.hpp>
+#include <fluidbed/scene/sound_wave_bed.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace examples {
+
+using namespace fluidbed;
+
+// Exact binary copy of a settled bed: a restart from it is bit-identical to a run that did not stop.
+inline void save_particles(const std::string& path, const particles::ParticleStore& p) {
+  io::CheckpointWriter w(path);
+  w.write_value("count", static_cast<long long>(p.size()));
+  w.write("position", p.position.data(), static_cast<std::size_t>(p.position.size()));
+  w.write("velocity", p.velocity.data(), static_cast<std::size_t>(p.velocity.size()));
+  w.write("angular_velocity", p.angular_velocity.data(), static_cast<std::size_t>(p.angular_velocity.size()));
+  w.write("radius", p.radius.data(), static_cast<std::size_t>(p.radius.size()));
+  w.write("mass", p.mass.data(), static_cast<std::size_t>(p.mass.size()));
+  w.write("inverse_mass", p.inverse_mass.data(), static_cast<std::size_t>(p.inverse_mass.size()));
+  w.write("inverse_inertia", p.inverse_inertia.data(), static_cast<std::size_t>(p.inverse_inertia.size()));
+  w.write("material", p.material);
+  w.write("id", p.id);
+  w.close();
+}
+
+inline particles::ParticleStore load_particles(const std::string& path) {
+  io::CheckpointReader r(path);
+  particles::ParticleStore p;
+  p.resize(static_cast<Index>(r.read_value<long long>("count")));
+  r.read("position", p.position.data(), static_cast<std::size_t>(p.position.size()));
+  r.read("velocity", p.velocity.data(), static_cast<std::size_t>(p.velocity.size()));
+  r.read("angular_velocity", p.angular_velocity.data(), static_cast<std::size_t>(p.angular_velocity.size()));
+  r.read("radius", p.radius.data(), static_cast<std::size_t>(p.radius.size()));
+  r.read("mass", p.mass.data(), static_cast<std::size_t>(p.mass.size()));
+  r.read("inverse_mass", p.inverse_mass.data(), static_cast<std::size_t>(p.inverse_mass.size()));
+  r.read("inverse_inertia", p.inverse_inertia.data(), static_cast<std::size_t>(p.inverse_inertia.size()));
+  r.read("material", p.material);
+  r.read("id", p.id);
+  return p;
+}
+
+template <class Scene>
+void write_snapshot(const std::filesystem::path& out, const std::string& name, const Scene& scene, const fluid::Grid& grid) {
+  io::write_vtk_particles((out / ("particles_" + name + ".vtk")).string(), scene.particles());
+  ArrayX pressure, density;
+  Matrix3X velocity;
+  scene.gas().fill_pressure(pressure);
+  scene.gas().fill_density(density);
+  scene.gas().fill_velocity(velocity);
+  io::write_vtk_grid((out / ("gas_" + name + ".vtk")).string(), grid,
+                     {io::scalar_field("pressure", pressure), io::scalar_field("density", density),
+                      io::scalar_field("voidage", scene.gas().voidage()), io::vector_field("velocity", velocity)});
+}
+
+struct RunFacts {
+  scene::BedSummary bed;        // fluidized bed before the lift
+  real pressure_drop = 0.0;     // [Pa] bottom - top row before the lift
+  real bed_weight = 0.0;        // [Pa] buoyant weight per area
+  double wall_seconds = 0.0;
+  long long steps = 0;          // coupled steps (fluidize + record)
+  Index particles = 0;
+};
+
+// The probes of the rows inside the bed (centre below the fluidized height) as fit inputs.
+inline void bed_series(const scene::SoundWaveProbes& probes, real bed_height, analysis::ProbeSeries& pressure,
+                       analysis::ProbeSeries& velocity) {
+  std::vector<Index> p_rows, u_rows;
+  for (std::size_t j = 0; j < probes.height.size(); ++j) {
+    if (probes.height[j] >= bed_height) continue;
+    p_rows.push_back(static_cast<Index>(j));
+    bool finite = true;
+    for (const auto& sample : probes.particle_velocity) finite = finite && std::isfinite(sample[j]);
+    if (finite) u_rows.push_back(static_cast<Index>(j));
+  }
+  auto fill = [&](analysis::ProbeSeries& s, const std::vector<Index>& rows, const auto& data) {
+    s.time = probes.time;
+    s.height.clear();
+    for (Index j : rows) s.height.push_back(probes.height[static_cast<std::size_t>(j)]);
+    s.value.resize(static_cast<Index>(probes.time.size()), static_cast<Index>(rows.size()));
+    for (std::size_t i = 0; i < probes.time.size(); ++i)
+      for (std::size_t k = 0; k < rows.size(); ++k) s.value(static_cast<Index>(i), static_cast<Index>(k)) = data[i][static_cast<std::size_t>(rows[k])];
+  };
+  fill(pressure, p_rows, probes.pressure);
+  fill(velocity, u_rows, probes.particle_velocity);
+}
+
+inline void report(const std::filesystem::path& out, const scene::SoundWaveConfig& config,
+                   const scene::SoundWaveProbes& probes, const RunFacts& facts, const io::Options& options) {
+  {
+    analysis::ProbeCsvWriter csv((out / "probes.csv").string());
+    for (std::size_t i = 0; i < probes.time.size(); ++i)
+      csv.write(probes.time[i], probes.height, probes.pressure[i], probes.particle_velocity[i]);
+    csv.flush();
+  }
+  analysis::ProbeSeries pressure, velocity;
+  bed_series(probes, facts.bed.height, pressure, velocity);
+  analysis::StandingWaveFitOptions fit_options;
+  fit_options.time_origin = 0.0;
+  fit_options.bottom = 0.0;
+  fit_options.height_guess = facts.bed.height;
+  const analysis::StandingWaveFit fit = analysis::fit_standing_wave(pressure, velocity, fit_options);
+  analysis::write_fit_json((out / "fit.json").string(), fit, pressure, velocity);
+  analysis::BedProperties props;
+  props.voidage = facts.bed.voidage;
+  props.minimum_fluidization_velocity = config.minimum_fluidization_velocity;
+  props.gas.gas_density = config.gas_density;
+  props.gas.gas_temperature = config.temperature;
+  props.gas.solid_density = config.material.density;
+  props.gas.gas_constant = config.gas_constant;
+  const analysis::SoundWaveEstimates e = analysis::estimate_sound_wave(fit, props);
+
+  io::Json parameters = io::Json::object();
+  for (const auto& kv : options.values()) parameters.set(kv.first, kv.second);
+  const double rate = double(facts.particles) * double(facts.steps) / facts.wall_seconds;
+  io::Json summary = io::Json::object(
+      {{"case", config.case_name},
+       {"particles", (long long)facts.particles},
+       {"bed_height_m", e.bed_height.value},
+       {"bed_height_measured_m", facts.bed.height},
+       {"voidage", facts.bed.voidage},
+       {"P0_Pa", e.pressure_amplitude.value},
+       {"Up0_m_s", e.velocity_amplitude.value},
+       {"tau_s", e.damping_time.value},
+       {"omega_rad_s", e.omega.value},
+       {"speed_of_sound_m_s", io::Json::object({{"from_omega", e.speed_from_omega.value},
+                                               {"from_eq22", e.speed_from_eq22.value},
+                                               {"theory_eq2", e.speed_theory_eq2}})},
+       {"damping_time_eq3_s", e.damping_time_eq3},
+       {"particle_viscosity_Pa_s", io::Json::object({{"eq23_printed", e.viscosity_printed.value},
+                                                     {"corrected", e.viscosity_corrected.value}})},
+       {"impedance_ratio", e.impedance_ratio},
+       {"fluidized_pressure_drop_Pa", facts.pressure_drop},
+       {"bed_weight_per_area_Pa", facts.bed_weight},
+       {"fit_converged", fit.joint_converged},
+       {"estimates", analysis::to_json(e)},
+       {"steps", facts.steps},
+       {"dt_s", config.dt},
+       {"wall_seconds", facts.wall_seconds},
+       {"particle_steps_per_second", rate},
+       {"parameters", parameters}});
+  io::write_json((out / "summary.json").string(), summary);
+  std::printf("sound_wave_bed: case %s, %lld particles, h = %.4f m, eps = %.4f\n", config.case_name.c_str(),
+              (long long)facts.particles, e.bed_height.value, facts.bed.voidage);
+  std::printf("  omega = %.1f rad/s, tau = %.5f s, P0 = %.1f Pa, Up0 = %.4f m/s\n", e.omega.value, e.damping_time.value,
+              e.pressure_amplitude.value, e.velocity_amplitude.value);
+  std::printf("  speed of sound: from omega %.2f m/s, eq. 22 %.2f m/s, eq. 2 theory %.2f m/s\n", e.speed_from_omega.value,
+              e.speed_from_eq22.value, e.speed_theory_eq2);
+  std::printf("  wall %.1f s, %.3e particle-steps/s\n", facts.wall_seconds, rate);
+  // Plots, when an interpreter with matplotlib exists (scripts/find_python_with_matplotlib.sh says which).
+  const std::string source = FLUIDBED_EXAMPLE_SOURCE_DIR;
+  const std::string find = "bash '" + source + "/scripts/find_python_with_matplotlib.sh' 2>/dev/null";
+  std::string python;
+  if (FILE* pipe = popen(find.c_str(), "r")) {
+    char buffer[512];
+    if (fgets(buffer, sizeof buffer, pipe)) python = buffer;
+    pclose(pipe);
+  }
+  while (!python.empty() && (python.back() == '\n' || python.back() == ' ')) python.pop_back();
+  if (python.empty()) {
+    std::printf("  plots: skipped, no python3 with matplotlib found (apt-get install python3-matplotlib)\n");
+  } else {
+    const std::string cmd = "'" + python + "' '" + source + "/scripts/plot_sound_wave.py' '" + out.string() + "'";
+    if (std::system(cmd.c_str()) != 0) std::printf("  plots: the plot script failed (%s)\n", cmd.c_str());
+  }
+  std::printf("  wrote %s/{summary.json, fit.json, probes.csv, *.vtk, *.png}\n", out.string().c_str());
+}
+
+}  // namespace examples

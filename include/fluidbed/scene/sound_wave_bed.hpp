@@ -1,0 +1,265 @@
+// The paper's sound-wave study as stages (Khawaja et al. §3; SPEC §12.3, §14):
+//   settle    particles on a lattice settled under gravity, gas off (bed_builder.hpp)
+//   fluidize  gas on: the inlet superficial velocity ramped (eq. 14) to velocity_factor x U_mf and
+//             held; free-slip side walls, Riemann-invariant outlet at the ambient pressure on top
+//   lift      every particle raised by `lift` and released; the gas keeps its conserved state
+//             (eps rho, eps rho u), so the gas under and in the lifted bed expands (SPEC §3.1:
+//             rho = (eps rho)/eps after the particles move) — this is the disturbance
+//   record    width-averaged pressure and particle vertical velocity per cell row, every
+//             `probe_every` steps, from the release on
+// The Table 1 values are the defaults; `for_case` gives Table 2's cases 1–4 and the `quick`
+// case: the same physics in a bed 2 cells (0.9 mm) wide with periodic sides, 1/6 of case 1's
+// particles, so it runs in minutes. Tested in tests/physics/sound_wave_pipeline_test.cpp.
+#pragma once
+
+#include <fluidbed/drag/beetstra.hpp>
+#include <fluidbed/fluid/gas_solver.hpp>
+#include <fluidbed/io/progress.hpp>
+#include <fluidbed/scene/bed_builder.hpp>
+#include <fluidbed/scene/coupled_scene.hpp>
+#include <fluidbed/scene/recipes.hpp>
+#include <fluidbed/voidage/exact_overlap.hpp>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fluidbed::scene {
+
+struct SoundWaveRecipe : PaperDemRecipe {
+  using gas_solver = fluid::GasSolver<>;
+  using drag_law = drag::Beetstra;
+  using voidage_scheme = voidage::ExactOverlap;
+};
+
+struct SoundWaveConfig {
+  std::string case_name = "quick";
+  Index particles = 17967;              // quick: 107,800 x 2/12
+  Index cells_x = 2, cells_y = 208;     // interior gas cells (one across the depth)
+  real cell_dx = 0.45e-3, cell_dy = 0.6e-3, depth = 1.25e-3;  // [m]
+  bool periodic_x = true;               // quick: periodic sides; cases 1-4: walls
+  real mean_diameter = 150e-6, diameter_half_width = 6.25e-6;  // [m]
+  particles::Material material = particles::paper_material();
+  real gas_density = 1.13;              // ambient rho_g [kg m^-3]; p_ambient = rho_g R T
+  real temperature = 298.15;            // [K]
+  real gas_constant = gas_constant_air; // [J kg^-1 K^-1]
+  real viscosity = 1.8e-5;              // [Pa s]
+  real minimum_fluidization_velocity = 0.0085;  // U_mf [m s^-1] (Table 1)
+  real velocity_factor = 1.1;           // inlet target = velocity_factor x U_mf
+  real ramp_time = 0.004;               // inlet ramp duration [s]
+  real fluidize_time = 0.02;            // gas-on time before the lift [s]
+  real lift = 1.5e-3;                   // [m]
+  real record_time = 0.03;              // [s] after the release
+  int probe_every = 20;                 // steps between probe samples
+  real dt = 3.25e-7;                    // [s]
+  std::uint64_t seed = 1;
+  real settle_gravity_factor = 30.0, settle_restitution = 0.3;
+
+  real ambient_pressure() const { return gas_density * gas_constant * temperature; }
+  real inlet_velocity() const { return velocity_factor * minimum_fluidization_velocity; }
+  Vec3 domain_upper() const { return Vec3(real(cells_x) * cell_dx, real(cells_y) * cell_dy, depth); }
+
+  // Table 2 cases 1-4 (12 cells wide, walls) and the quick case.
+  static SoundWaveConfig for_case(const std::string& name) {
+    SoundWaveConfig c;
+    c.case_name = name;
+    const Index n[4] = {107800, 215320, 322480, 430360};
+    const Index rows[4] = {208, 312, 416, 520};
+    if (name == "quick") return c;
+    for (int k = 0; k < 4; ++k)
+      if (name == std::to_string(k + 1)) {
+        c.particles = n[k];
+        c.cells_y = rows[k];
+        c.cells_x = 12;
+        c.periodic_x = false;
+        c.record_time = 0.03 + 0.02 * k;  // taller beds ring longer (tau grows ~h^2)
+        return c;
+      }
+    throw InvalidParameter("case '" + name + "'", 0.0, "one of quick, 1, 2, 3, 4");
+  }
+
+  void validate() const {
+    require_positive("particles", static_cast<double>(particles));
+    require_in_range("cells_x", static_cast<double>(cells_x), 1, 4096);
+    require_in_range("cells_y", static_cast<double>(cells_y), 4, 65536);
+    require_positive("cell_dx", cell_dx);
+    require_positive("cell_dy", cell_dy);
+    require_positive("depth", depth);
+    require_positive("mean_diameter", mean_diameter);
+    require_in_range("diameter_half_width", diameter_half_width, 0.0, mean_diameter, false, true);
+    if (2.0 * (mean_diameter + diameter_half_width) > std::min(real(cells_x) * cell_dx, depth))
+      throw InvalidParameter("mean_diameter", mean_diameter, "below half the bed width and depth");
+    material.validate("material");
+    require_positive("gas_density", gas_density);
+    require_positive("temperature", temperature);
+    require_positive("gas_constant", gas_constant);
+    require_positive("viscosity", viscosity);
+    require_positive("minimum_fluidization_velocity", minimum_fluidization_velocity);
+    require_in_range("velocity_factor", velocity_factor, 0.0, 100.0);
+    require_positive("ramp_time", ramp_time);
+    require_in_range("fluidize_time", fluidize_time, ramp_time, 100.0);
+    require_in_range("lift", lift, 0.0, 0.5 * real(cells_y) * cell_dy);
+    require_positive("record_time", record_time);
+    require_in_range("probe_every", probe_every, 1, 1000000);
+    require_positive("dt", dt);
+    require_in_range("settle_gravity_factor", settle_gravity_factor, 1.0, 1000.0);
+    require_in_range("settle_restitution", settle_restitution, 0.0, 1.0, true, false);
+  }
+};
+
+// Width-averaged probes per cell row: pressure [Pa] and particle vertical velocity [m/s]
+// (mean over the particles whose centre lies in the row; NaN for an empty row).
+struct SoundWaveProbes {
+  std::vector<real> time;     // since the release [s]
+  std::vector<real> height;   // row centres above the bottom [m]
+  std::vector<std::vector<real>> pressure, particle_velocity;  // [sample][row]
+};
+
+template <class Recipe = SoundWaveRecipe>
+class SoundWaveBed {
+ public:
+  using Scene = CoupledScene<Recipe>;
+
+  explicit SoundWaveBed(const SoundWaveConfig& config) : config_((config.validate(), config)) {
+    domain_.lower = Vec3::Zero();
+    domain_.upper = config_.domain_upper();
+    domain_.periodic = {config_.periodic_x, false, false};
+    grid_.cells = {config_.cells_x, config_.cells_y, 1};
+    grid_.spacing = Vec3(config_.cell_dx, config_.cell_dy, config_.depth);
+    grid_.periodic = {config_.periodic_x, false, false};
+  }
+
+  // Stage 1: a settled bed (DEM only). Returns the particles at rest.
+  particles::ParticleStore settle(io::Progress& progress, BedBuildReport* report = nullptr) const {
+    BedBuildParams bed;
+    bed.domain = domain_;
+    bed.count = config_.particles;
+    bed.mean_diameter = config_.mean_diameter;
+    bed.diameter_half_width = config_.diameter_half_width;
+    bed.material = config_.material;
+    bed.seed = config_.seed;
+    bed.dt = config_.dt;
+    bed.gravity_factor = config_.settle_gravity_factor;
+    bed.restitution = config_.settle_restitution;
+    return build_settled_bed<Recipe>(bed, progress, report);
+  }
+
+  // The coupled scene on a settled bed, gas in hydrostatic balance at the ambient pressure on top.
+  std::unique_ptr<Scene> make_scene(const particles::ParticleStore& store, real inlet_initial = 0.0) const {
+    particles::MaterialTable table;
+    table.add(config_.material);
+    typename Scene::Params params;
+    params.dem.dt = config_.dt;
+    params.gas.eos.temperature = config_.temperature;
+    params.gas.eos.gas_constant = config_.gas_constant;
+    params.gas.viscosity.viscosity = config_.viscosity;
+    params.viscosity = config_.viscosity;
+    fluid::Boundaries bc;
+    if (config_.periodic_x)
+      bc.set_axis(0, fluid::Periodic{});
+    else
+      bc.set_axis(0, fluid::FreeSlipWall{});
+    fluid::MassFlowInlet::Params inlet;
+    inlet.target_superficial_velocity = config_.inlet_velocity();
+    inlet.ramp_rate = config_.inlet_velocity() / config_.ramp_time;
+    inlet.initial_superficial_velocity = inlet_initial;
+    bc.set(fluid::Face::y_lower, fluid::MassFlowInlet(inlet));
+    fluid::RiemannOutlet::Params outlet;
+    outlet.ambient_pressure = config_.ambient_pressure();
+    bc.set(fluid::Face::y_upper, fluid::RiemannOutlet(outlet));
+    auto scene = std::make_unique<Scene>(store, table, domain_, grid_, bc, params);
+    scene->gas().set_hydrostatic(config_.ambient_pressure(), Vec3(0.0, domain_.upper[1], 0.0));
+    return scene;
+  }
+
+  // Stage 2: gas on for fluidize_time. `observe(scene)` is called every step (probes, progress).
+  void fluidize(Scene& scene, io::Progress& progress) const {
+    progress.start_stage("fluidize", config_.fluidize_time);
+    progress.set_stage_sim_start(0.0);
+    const long long steps = static_cast<long long>(std::llround(config_.fluidize_time / config_.dt));
+    for (long long s = 0; s < steps; ++s) {
+      scene.step();
+      if (s % 200 == 0) progress.update(scene.gas().time(), 200, "bottom pressure drop " + std::to_string(pressure_drop(scene)) + " Pa");
+    }
+  }
+
+  // Stage 3: raise every particle by `lift`; the gas state is left as it is.
+  void lift(Scene& scene) const {
+    auto& p = scene.particles();
+    p.position.row(1).array() += config_.lift;
+    for (Index i = 0; i < p.size(); ++i)
+      if (p.position(1, i) + p.radius(i) > domain_.upper[1])
+        throw InvalidParameter("lift", config_.lift, "small enough that the lifted bed stays in the domain");
+    scene.dem().invalidate_lists();
+    scene.update_voidage();
+  }
+
+  // Stage 4: record for record_time after the release.
+  SoundWaveProbes record(Scene& scene, io::Progress& progress, const std::function<void(const Scene&, long long)>& each_step = {}) const {
+    SoundWaveProbes probes;
+    for (Index j = 0; j < grid_.cells[1]; ++j) probes.height.push_back((real(j) + 0.5) * grid_.spacing[1]);
+    const long long steps = static_cast<long long>(std::llround(config_.record_time / config_.dt));
+    progress.start_stage("record", config_.record_time);
+    progress.set_stage_sim_start(0.0);
+    for (long long s = 0; s <= steps; ++s) {
+      if (s % config_.probe_every == 0) sample(scene, real(s) * config_.dt, probes);
+      if (each_step) each_step(scene, s);
+      if (s == steps) break;
+      scene.step();
+      if (s % 200 == 0) progress.update(real(s) * config_.dt, 200);
+    }
+    return probes;
+  }
+
+  // Inlet-face minus outlet-face mean pressure [Pa] (of the last gas-rate evaluation): the bed's
+  // pressure drop plus the freeboard's small hydrostatic head.
+  real pressure_drop(const Scene& scene) const {
+    return scene.gas().boundary_pressure(fluid::Face::y_lower).mean() -
+           scene.gas().boundary_pressure(fluid::Face::y_upper).mean();
+  }
+  // The bed's weight per unit cross-section less buoyancy [Pa], the fluidized pressure drop (SPEC §11).
+  real bed_weight_per_area(const particles::ParticleStore& p) const {
+    real mass = p.mass.sum();
+    return mass * standard_gravity * (1.0 - config_.gas_density / config_.material.density) /
+           (domain_.length()[0] * domain_.length()[2]);
+  }
+
+  const SoundWaveConfig& config() const { return config_; }
+  const search::Domain& domain() const { return domain_; }
+  const fluid::Grid& grid() const { return grid_; }
+
+ private:
+  real row_pressure(const Scene& scene, Index j) const {
+    real sum = 0.0;
+    for (Index i = 0; i < grid_.cells[0]; ++i) sum += scene.gas().pressure(grid_.linear(i, j, 0));
+    return sum / real(grid_.cells[0]);
+  }
+  void sample(const Scene& scene, real t, SoundWaveProbes& probes) const {
+    const Index rows = grid_.cells[1];
+    std::vector<real> pressure(static_cast<std::size_t>(rows)), velocity(static_cast<std::size_t>(rows), 0.0);
+    std::vector<Index> count(static_cast<std::size_t>(rows), 0);
+    for (Index j = 0; j < rows; ++j) pressure[static_cast<std::size_t>(j)] = row_pressure(scene, j);
+    const auto& p = scene.particles();
+    for (Index i = 0; i < p.size(); ++i) {
+      const Index j = grid_.axis_cell(1, p.position(1, i));
+      if (j < 0 || j >= rows) continue;
+      velocity[static_cast<std::size_t>(j)] += p.velocity(1, i);
+      ++count[static_cast<std::size_t>(j)];
+    }
+    for (Index j = 0; j < rows; ++j)
+      velocity[static_cast<std::size_t>(j)] =
+          count[static_cast<std::size_t>(j)] > 0 ? velocity[static_cast<std::size_t>(j)] / real(count[static_cast<std::size_t>(j)])
+                                                 : std::nan("");
+    probes.time.push_back(t);
+    probes.pressure.push_back(std::move(pressure));
+    probes.particle_velocity.push_back(std::move(velocity));
+  }
+
+  SoundWaveConfig config_;
+  search::Domain domain_;
+  fluid::Grid grid_;
+};
+
+}  // namespace fluidbed::scene

@@ -1,0 +1,150 @@
+// Gas solver set-up and run-time checks: bad input names the parameter, value and range; a
+// broken state stops the run naming step, cell and quantity; accessors agree with the state.
+#include <fluidbed/fluid/gas_solver.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+using namespace fluidbed;
+using namespace fluidbed::fluid;
+using Catch::Contains;
+
+namespace {
+Grid paper_grid(Index ny = 20) {
+  Grid g;
+  g.cells = {12, ny, 1};
+  g.spacing = Vec3(0.45e-3, 0.6e-3, 1.25e-3);
+  return g;
+}
+Boundaries closed() { return all_faces(FreeSlipWall{}); }
+}  // namespace
+
+TEST_CASE("bad grid, gas and viscosity parameters are refused", "[fluid][solver][input]") {
+  Grid g = paper_grid();
+  g.spacing[1] = 0.0;
+  CHECK_THROWS_WITH(GasSolver<>(g, closed()), Contains("grid.spacing.y") && Contains("(0, inf)"));
+  g = paper_grid();
+  g.cells[0] = 0;
+  CHECK_THROWS_WITH(GasSolver<>(g, closed()), Contains("grid.cells.x"));
+  GasSolver<>::Params p;
+  p.eos.temperature = -3.0;
+  CHECK_THROWS_WITH(GasSolver<>(paper_grid(), closed(), p), Contains("eos.temperature") && Contains("-3"));
+  p = {};
+  p.viscosity.viscosity = 0.0;
+  CHECK_THROWS_WITH(GasSolver<>(paper_grid(), closed(), p), Contains("viscosity"));
+  p = {};
+  p.gravity[1] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(GasSolver<>(paper_grid(), closed(), p), Contains("gravity.y"));
+}
+
+TEST_CASE("an unspecified boundary is refused", "[fluid][solver][input]") {
+  Boundaries b;
+  b.set_axis(0, FreeSlipWall{});
+  CHECK_THROWS_WITH(GasSolver<>(paper_grid(), b), Contains("boundary.y_lower"));
+}
+
+TEST_CASE("bad density and voidage are refused", "[fluid][solver][input]") {
+  GasSolver<> gas(paper_grid(), closed());
+  CHECK_THROWS_WITH(gas.set_uniform(0.0), Contains("density") && Contains("(0, inf)"));
+  CHECK_THROWS_WITH(gas.set_uniform(-1.13), Contains("density"));
+  ArrayX eps = ArrayX::Constant(gas.grid().cell_count(), 0.4);
+  eps[5] = 1.2;
+  CHECK_THROWS_WITH(gas.set_voidage(eps), Contains("voidage") && Contains("(0, 1]"));
+  eps[5] = 0.0;
+  CHECK_THROWS_AS(gas.set_voidage(eps), InvalidParameter);
+  // The coupling writes voidage() directly: the next rate evaluation names the cell.
+  gas.set_uniform(1.13);
+  gas.voidage()[13] = -0.1;  // cell (1, 1, 0)
+  CHECK_THROWS_WITH(gas.compute_rates(), Contains("gas cell (1,1,0)") && Contains("(0, 1]"));
+}
+
+TEST_CASE("a time step above the stability limit is refused with the limit", "[fluid][solver][input]") {
+  GasSolver<> gas(paper_grid(), closed());
+  gas.set_uniform(1.13);
+  const double dt_max = gas.max_stable_dt(gas.cfl_limit());
+  gas.compute_rates();
+  CHECK_NOTHROW(gas.check_time_step(0.999 * dt_max));
+  CHECK_THROWS_WITH(gas.step(1.01 * dt_max), Contains("'dt'") && Contains("stability limit") && Contains("0.2727"));
+  CHECK_THROWS_WITH(gas.max_stable_dt(0.5), Contains("cfl") && Contains("0.2727"));
+  CHECK_THROWS_AS(gas.step(-1e-7), InvalidParameter);
+  // Acoustic limit: dt = C / ((|u| + a)(1/dx + 1/dy)) plus the (here tiny) viscous part.
+  const double a = gas.eos().sound_speed();
+  CHECK(gas.max_stable_dt(0.2) == Approx(0.2 / (a * (1 / 0.45e-3 + 1 / 0.6e-3))).epsilon(1e-3));
+}
+
+TEST_CASE("a negative density or NaN stops the run with step, cell and quantity", "[fluid][solver][abort]") {
+  GasSolver<> gas(paper_grid(), closed());
+  gas.set_uniform(1.13);
+  const double dt = gas.max_stable_dt(0.2);
+  gas.step(dt);
+  gas.step(dt);
+  const Index c = gas.grid().linear(3, 7, 0);
+  gas.conserved()[c] = -0.01;
+  try {
+    gas.step(dt);
+    FAIL("no exception");
+  } catch (const RunAborted& e) {
+    CHECK(e.step() == 2);
+    CHECK(e.entity() == "gas cell (3,7,0)");
+    CHECK(e.quantity() == "gas density");
+  }
+  gas.set_uniform(1.13);
+  gas.conserved()[2 * gas.grid().cell_count() + c] = std::nan("");
+  CHECK_THROWS_WITH(gas.step(dt), Contains("gas cell (3,7,0)") && Contains("gas momentum y"));
+}
+
+TEST_CASE("accessors return the primitive state of the conserved block", "[fluid][solver]") {
+  GasSolver<> gas(paper_grid(4), closed());
+  ArrayX eps = ArrayX::Constant(gas.grid().cell_count(), 0.5);
+  gas.set_voidage(eps);
+  gas.set_uniform(1.2, Vec3(0.1, -0.2, 0.3));
+  const Index C = gas.grid().cell_count();
+  CHECK(gas.conserved()[0] == Approx(0.6).epsilon(1e-15));           // eps rho
+  CHECK(gas.conserved()[C + 0] == Approx(0.06).epsilon(1e-15));      // eps rho u_x
+  CHECK(gas.conserved()[3 * C + 5] == Approx(0.18).epsilon(1e-15));  // eps rho u_z
+  CHECK(gas.density(3) == Approx(1.2).epsilon(1e-15));
+  CHECK(gas.velocity(3)[1] == Approx(-0.2).epsilon(1e-15));
+  CHECK(gas.pressure(3) == Approx(1.2 * 287.0 * 298.15).epsilon(1e-15));
+  // Changing eps keeps the gas mass: rho = (eps rho)/eps.
+  const double mass = gas.total_mass();
+  gas.voidage().setConstant(0.4);
+  CHECK(gas.density(3) == Approx(1.5).epsilon(1e-15));
+  CHECK(gas.total_mass() == mass);
+  Matrix3X u;
+  gas.fill_velocity(u);
+  CHECK(u(2, 7) == Approx(0.3).epsilon(1e-15));
+}
+
+TEST_CASE("the paper's dt needs two AB3 substeps (or SSP-RK3) on its 2-D grid", "[fluid][solver][stability]") {
+  // SPEC §9: a dt (1/dx + 1/dy) = 0.370 at dt = 3.25e-7 s, above the AB3 + MUSCL limit 0.2727.
+  const double paper_dt = 3.25e-7;
+  Boundaries b;
+  b.set_axis(0, FreeSlipWall{}).set(Face::y_lower, MassFlowInlet({0.00935, 1.0, 0.0}));
+  b.set(Face::y_upper, RiemannOutlet({1.0e5, 0.0}));
+  GasSolver<> plain(paper_grid(), b);
+  plain.set_hydrostatic(1.0e5, plain.grid().upper());
+  CHECK_THROWS_WITH(plain.step(paper_dt), Contains("stability limit") && Contains("substeps"));
+  GasSolver<>::Params two;
+  two.substeps = 2;
+  GasSolver<> sub(paper_grid(), b, two);
+  sub.set_hydrostatic(1.0e5, sub.grid().upper());
+  GasSolver<>::Params rk;
+  rk.time_scheme = TimeScheme::ssp_rk3;
+  GasSolver<> rk3(paper_grid(), b, rk);
+  rk3.set_hydrostatic(1.0e5, rk3.grid().upper());
+  for (int n = 0; n < 2000; ++n) {
+    sub.step(paper_dt);
+    rk3.step(paper_dt);
+  }
+  CHECK(sub.step_count() == 4000);
+  CHECK(sub.time() == Approx(2000 * paper_dt).epsilon(1e-12));
+  // The inlet has ramped to 1 m/s^2 * 0.65 ms = 6.5e-4 m/s; both integrations agree on the flow.
+  const Index c = sub.grid().linear(5, 2, 0);
+  CHECK(sub.velocity(c)[1] == Approx(rk3.velocity(c)[1]).epsilon(0.02));
+  CHECK(sub.velocity(c)[1] > 1e-4);
+  GasSolver<>::Params bad;
+  bad.substeps = 0;
+  CHECK_THROWS_WITH(GasSolver<>(paper_grid(), b, bad), Contains("substeps"));
+}
