@@ -1,15 +1,23 @@
 // DEM throughput on the paper's dense settled bed (Table 1 material, box 5.4 mm x h x 1.25 mm,
 // walls, dt 3.25e-7 s, Hertz + Mindlin + Tsuji damping, AB3). Prints figures and a final JSON
 // line. The settled bed is cached (--state) so repeated runs and the LIGGGHTS race
-// (bench/peers) start from the same state.
+// (bench/peers) start from the same state. Besides wall time it reports the process CPU time
+// of the timed steps (all threads summed): on a shared, loaded machine the single-thread CPU
+// rate is the stable figure (docs/performance.md). --relax settles an --input bed (e.g. stacked
+// copies of a smaller settled bed) with the bed builder's 1 g low-restitution stage first;
+// --output writes the final state (to compare two builds' trajectories).
 #include <fluidbed/io/options.hpp>
 #include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/scene/bed_builder.hpp>
 #include <fluidbed/scene/recipes.hpp>
 
+#include <fluidbed/scene/settle.hpp>
+
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -19,34 +27,84 @@ using namespace fluidbed;
 
 namespace {
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 template <class Recipe>
-int run(const particles::ParticleStore& store, const search::Domain& domain, const io::Options& opt) {
+int run(particles::ParticleStore input, const search::Domain& domain, const io::Options& opt) {
   particles::MaterialTable table;
   table.add(particles::paper_material());
   typename scene::DemEngine<Recipe>::Params params;
   params.dt = opt.real("dt");
   if (opt.real("skin") > 0) params.skin = opt.real("skin");
-  scene::DemEngine<Recipe> engine(store, table, domain, params);
+  params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
+  params.threads = static_cast<int>(opt.integer("threads"));
+  // The engine takes the store over: peak memory (/usr/bin/time -v) is then the engine's own.
+  scene::DemEngine<Recipe> engine(std::move(input), table, domain, params);
+  const particles::ParticleStore& store = engine.particles();
   const long long warmup = opt.integer("warmup"), steps = opt.integer("steps");
   for (long long s = 0; s < warmup; ++s) engine.step();
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   const Index rebuilds0 = engine.list_rebuilds();
   for (long long s = 0; s < steps; ++s) engine.step();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_seconds = process_cpu_seconds() - cpu0;
   const double rate = double(store.size()) * double(steps) / seconds;
-  int threads = 1;
-#ifdef _OPENMP
-  threads = omp_get_max_threads();
-#endif
+  const double cpu_rate = double(store.size()) * double(steps) / cpu_seconds;
+  const int threads = engine.threads();
   const double contacts = double(engine.contact_count()) / double(store.size());
-  std::printf("particles %lld, steps %lld, %.3f s, %.3e particle-steps/s, %.2f contacts/particle, %lld rebuilds, "
-              "%lld candidate pairs/particle\n",
-              (long long)store.size(), steps, seconds, rate, contacts, (long long)(engine.list_rebuilds() - rebuilds0),
-              (long long)(engine.broad_phase().pair_count() / std::max<Index>(1, store.size())));
+  const double pair_contacts = double(engine.pair_contact_count()) / double(store.size());
+  std::printf("particles %lld, steps %lld, threads %d, %.3f s wall, %.3f s CPU, %.3e particle-steps/s wall, %.3e per CPU "
+              "second, %.2f contacts/particle (%.2f pairs/particle), %lld rebuilds, %.2f candidate pairs/particle\n",
+              (long long)store.size(), steps, threads, seconds, cpu_seconds, rate, cpu_rate, contacts, pair_contacts,
+              (long long)(engine.list_rebuilds() - rebuilds0),
+              double(engine.broad_phase().pair_count()) / double(std::max<Index>(1, store.size())));
+  if (!opt.string("output").empty()) {
+    io::ParticleStateFile out;
+    out.lower = domain.lower;
+    out.upper = domain.upper;
+    out.position = engine.particles().position;
+    out.radius = engine.particles().radius;
+    io::write_particle_state(opt.string("output"), out);
+  }
   std::printf("{\"bench\": \"dem_throughput\", \"recipe\": \"%s\", \"particles\": %lld, \"steps\": %lld, \"threads\": %d, "
-              "\"wall_seconds\": %.6f, \"particle_steps_per_second\": %.6e, \"contacts_per_particle\": %.4f}\n",
-              opt.string("recipe").c_str(), (long long)store.size(), steps, threads, seconds, rate, contacts);
+              "\"wall_seconds\": %.6f, \"particle_steps_per_second\": %.6e, \"cpu_seconds\": %.6f, "
+              "\"particle_steps_per_cpu_second\": %.6e, \"contacts_per_particle\": %.4f, \"pair_contacts_per_particle\": %.4f}\n",
+              opt.string("recipe").c_str(), (long long)store.size(), steps, threads, seconds, rate, cpu_seconds, cpu_rate,
+              contacts, pair_contacts);
   return 0;
+}
+
+// The bed builder's second stage (1 g, restitution 0.3) on a given bed, e.g. copies of a settled
+// bed stacked into a taller box, which first fall onto each other and must come to rest.
+void relax_bed(io::ParticleStateFile& state, const std::string& cache) {
+  scene::BedBuildParams bed;
+  particles::ParticleStore store;
+  store.resize(state.radius.size());
+  for (Index i = 0; i < store.size(); ++i) store.set_sphere(i, state.position.col(i), state.radius(i), bed.material.density);
+  particles::Material lossy = bed.material;
+  lossy.restitution = bed.restitution;
+  particles::MaterialTable table;
+  table.add(lossy);
+  search::Domain domain;
+  domain.lower = state.lower;
+  domain.upper = state.upper;
+  scene::DemEngine<scene::PaperDemRecipe>::Params params;
+  params.dt = bed.dt;
+#ifdef _OPENMP
+  params.threads = omp_get_max_threads();
+#endif
+  scene::DemEngine<scene::PaperDemRecipe> engine(store, table, domain, params);
+  io::Progress progress(true, 10.0);
+  const scene::SettleResult r = scene::settle(engine, bed.relax, progress, "relax (1 g)");
+  std::printf("relaxed %lld particles: %lld steps, %s, rms speed %.2e m/s\n", (long long)store.size(), r.steps,
+              r.settled ? "at rest" : "NOT at rest", r.rms_speed);
+  state.position = engine.particles().position;
+  if (!cache.empty()) io::write_particle_state(cache, state);
 }
 
 }  // namespace
@@ -62,6 +120,9 @@ int main(int argc, char** argv) {
   opt.add_real("dt", 3.25e-7, "s", "time step", 1e-12, 1e-3);
   opt.add_real("skin", 0.0, "m", "Verlet skin (0: default 0.4 x smallest radius)", 0.0, 1e-3);
   opt.add_int("seed", 1, "packing seed", 0);
+  opt.add_int("sort_every", 10, "reorder particles by cell every k list rebuilds (0: never)", 0);
+  opt.add_string("output", "", "write the final particle state here (empty: no)");
+  opt.add_int("relax", 0, "settle an --input bed first (1 g, builder's low restitution; 0: no), then cache it in --state", 0, 1);
   opt.add_string("recipe", "paper", "contact model", {"paper", "frictionless"});
   try {
     if (!opt.parse(argc, argv)) {
@@ -76,6 +137,7 @@ int main(int argc, char** argv) {
     if (source.empty() && !opt.string("state").empty() && std::ifstream(opt.string("state")).good()) source = opt.string("state");
     if (!source.empty()) {
       state = io::read_particle_state(source);
+      if (opt.integer("relax") == 1 && source == opt.string("input")) relax_bed(state, opt.string("state"));
     } else {
       const Index n = opt.integer("particles");
       scene::BedBuildParams bed;
@@ -105,8 +167,9 @@ int main(int argc, char** argv) {
     search::Domain domain;
     domain.lower = state.lower;
     domain.upper = state.upper;
-    if (opt.string("recipe") == "paper") return run<scene::PaperDemRecipe>(store, domain, opt);
-    return run<scene::FrictionlessDemRecipe>(store, domain, opt);
+    state = io::ParticleStateFile{};
+    if (opt.string("recipe") == "paper") return run<scene::PaperDemRecipe>(std::move(store), domain, opt);
+    return run<scene::FrictionlessDemRecipe>(std::move(store), domain, opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_throughput: %s\n", e.what());
     return 2;

@@ -21,7 +21,7 @@ TEMPLATE_TEST_CASE("closed box conserves gas mass with a moving voidage field", 
     for (Index c = 0; c < eps.size(); ++c) {
       const auto x = grid.cell_centre(grid.triple(c)[0], grid.triple(c)[1], 0);
       // A "bubble" of eps = 0.4..0.95 sweeping through the box at 2 m/s.
-      const double r2 = std::pow((x[0] - 2.7e-3) / 1.5e-3, 2) + std::pow((x[1] - 2.0 * t / 1e-3 * 1e-3 - 4e-3) / 3e-3, 2);
+      const double r2 = std::pow((x[0] - 2.7e-3) / 1.5e-3, 2) + std::pow((x[1] - 4e-3 - 2.0 * t) / 3e-3, 2);
       eps[c] = 0.4 + 0.55 * std::exp(-r2);
     }
     return eps;

@@ -95,7 +95,7 @@ class ContactModel {
   // Force for one touching contact (g.overlap > 0). `history` holds history_size reals owned
   // by the engine, zero when the contact starts (may be nullptr when history_size == 0);
   // it is updated, so call once per contact per step. dt [s] is the time step.
-  ContactForce evaluate(const PairGeometry& g, const Coefficients& c, real* history, real dt) const {
+  FLUIDBED_ALWAYS_INLINE ContactForce evaluate(const PairGeometry& g, const Coefficients& c, real* history, real dt) const {
     NormalResponse response = normal_.evaluate(g, c.normal_part());
     if constexpr (Damping::enabled) {
       response.force += damping_.force(g, response, c.damping_part());

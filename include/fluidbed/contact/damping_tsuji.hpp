@@ -41,7 +41,7 @@ struct DampingTsuji {
   }
 
   // Dashpot force F_d [N] (> 0 repulsive), added to the elastic normal force.
-  real force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c) const {
+  FLUIDBED_ALWAYS_INLINE real force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c) const {
     return c.alpha * std::sqrt(g.effective_mass * normal.secant_stiffness) * approach_speed(g);
   }
 

@@ -18,6 +18,18 @@
 #include <Eigen/Geometry>  // cross()
 #include <cmath>
 
+// Per-contact kernels (the roles' evaluate/force, ContactModel::evaluate, the tangential
+// spring) carry this so that the engine's pair loop is one straight-line body: left to its
+// heuristics GCC kept tangential_spring_force out of line, 37 % of the DEM step
+// (docs/performance.md).
+#ifndef FLUIDBED_ALWAYS_INLINE
+#if defined(__GNUC__) || defined(__clang__)
+#define FLUIDBED_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define FLUIDBED_ALWAYS_INLINE inline
+#endif
+#endif
+
 namespace fluidbed::contact {
 
 // Built by the engine's pair loop for one touching pair (i, j), or particle i and a wall.
@@ -58,10 +70,10 @@ struct SphereState {
 };
 
 // Relative normal speed d(delta)/dt = v_ij . n (> 0 approaching).
-inline real approach_speed(const PairGeometry& g) { return g.contact_velocity.dot(g.normal); }
+FLUIDBED_ALWAYS_INLINE real approach_speed(const PairGeometry& g) { return g.contact_velocity.dot(g.normal); }
 
 // Tangential part of the contact velocity, v_t = v_ij - (v_ij . n) n.
-inline Vec3 tangential_velocity(const PairGeometry& g) {
+FLUIDBED_ALWAYS_INLINE Vec3 tangential_velocity(const PairGeometry& g) {
   return g.contact_velocity - approach_speed(g) * g.normal;
 }
 

@@ -50,7 +50,7 @@ struct NormalHooke {
     return Coefficients{params.stiffness};
   }
 
-  NormalResponse evaluate(const PairGeometry& g, const Coefficients& c) const {
+  FLUIDBED_ALWAYS_INLINE NormalResponse evaluate(const PairGeometry& g, const Coefficients& c) const {
     NormalResponse r;
     r.secant_stiffness = c.stiffness;
     r.force = c.stiffness * g.overlap;

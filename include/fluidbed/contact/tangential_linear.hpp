@@ -48,7 +48,7 @@ struct TangentialLinear {
     return c;
   }
 
-  Vec3 force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c, real* history,
+  FLUIDBED_ALWAYS_INLINE Vec3 force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c, real* history,
              real dt) const {
     TangentialSpring spring;
     spring.normal = g.normal;

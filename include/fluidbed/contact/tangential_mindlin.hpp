@@ -62,7 +62,7 @@ struct TangentialMindlin {
   }
 
   // F_t on particle i; `normal.contact_radius` must hold sqrt(R* delta).
-  Vec3 force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c, real* history,
+  FLUIDBED_ALWAYS_INLINE Vec3 force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c, real* history,
              real dt) const {
     TangentialSpring spring;
     spring.normal = g.normal;

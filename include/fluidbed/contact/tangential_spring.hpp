@@ -10,6 +10,7 @@
 // Tested in tests/unit/contact/tangential_test.cpp (rotation, cap, reset).
 #pragma once
 
+#include <fluidbed/contact/geometry.hpp>
 #include <fluidbed/core/types.hpp>
 
 #include <algorithm>
@@ -20,7 +21,7 @@ namespace fluidbed::contact {
 
 // xi rotated into the plane normal to the unit vector n with its magnitude kept. Zero when
 // the projection vanishes (xi zero, or parallel to n: only a 90-degree turn of n in one step).
-inline Vec3 rotate_into_tangent_plane(const Vec3& xi, const Vec3& n) {
+FLUIDBED_ALWAYS_INLINE Vec3 rotate_into_tangent_plane(const Vec3& xi, const Vec3& n) {
   const Vec3 projected = xi - xi.dot(n) * n;
   const real projected_squared = projected.squaredNorm();
   const real scale = projected_squared > 0.0 ? std::sqrt(xi.squaredNorm() / projected_squared) : 0.0;
@@ -40,11 +41,19 @@ struct TangentialSpring {
 // Branch-free (contacts switch between sticking and sliding unpredictably): with
 // s = min(1, mu|F_n| / |F_trial|), F_t = s F_trial and the reset xi <- -(F_t + eta_t v_t)/k_t
 // equals s xi + (s - 1) (eta_t/k_t) v_t, which leaves a sticking contact's xi unchanged.
-inline Vec3 tangential_spring_force(const TangentialSpring& s, real* history, real dt) {
+// One shortcut: well inside the Coulomb cone (|F_trial|^2 < (1 - 1e-9) (mu|F_n|)^2, most
+// contacts of a resting bed) s is exactly 1, so its sqrt and two divisions are skipped; the
+// margin is far wider than the rounding of either test, so both paths give the same bits.
+FLUIDBED_ALWAYS_INLINE Vec3 tangential_spring_force(const TangentialSpring& s, real* history, real dt) {
   Eigen::Map<Vec3> stored(history);
   const Vec3 xi = rotate_into_tangent_plane(stored, s.normal) + dt * s.velocity;
   const Vec3 trial = -s.stiffness * xi - s.damping * s.velocity;
-  const real magnitude = std::max(std::sqrt(trial.squaredNorm()), std::numeric_limits<real>::min());
+  const real trial_squared = trial.squaredNorm();
+  if (trial_squared < (1.0 - 1e-9) * (s.force_limit * s.force_limit)) {
+    stored = xi;
+    return trial;
+  }
+  const real magnitude = std::max(std::sqrt(trial_squared), std::numeric_limits<real>::min());
   const real scale = std::min(real(1), s.force_limit / magnitude);
   stored = scale * xi + ((scale - 1.0) * s.damping / s.stiffness) * s.velocity;
   return scale * trial;

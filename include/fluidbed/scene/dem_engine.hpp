@@ -9,6 +9,13 @@
 // runs; without periodic axes no minimum-image arithmetic is done (if constexpr / template
 // dispatch outside the loops). Tested in tests/unit/scene/dem_engine_test.cpp and
 // tests/physics/dem_*_test.cpp.
+//
+// Threads (Params::threads, OpenMP): the particles are cut into `threads` contiguous chunks of
+// equal pair work at each list rebuild. Chunk 0 adds its pair forces straight into the store,
+// chunk t > 0 into its own buffer spanning only the indices its pairs touch (cell-sorted
+// particles keep that window near the chunk); the buffers are then added per particle in
+// chunk order. No atomics, and the sums are bit-identical run to run for a fixed `threads`
+// (one chunk: the serial order exactly). Measured in docs/performance.md.
 #pragma once
 
 #include <fluidbed/contact/wall.hpp>
@@ -20,11 +27,16 @@
 #include <fluidbed/scene/dem_guards.hpp>
 #include <fluidbed/search/verlet_list.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace fluidbed::scene {
 
@@ -48,6 +60,7 @@ class DemEngine {
     int check_every_steps = 200;             // run-time sanity check interval (0: never)
     real max_speed = 50.0;                   // a particle faster than this aborts the run [m s^-1]
     DtGuard dt_guard{};                      // set-up check of dt against contact time scales
+    int threads = 1;                         // OpenMP chunks of the force loops (0: omp_get_max_threads())
 
     void validate() const {
       require_positive("dt", dt);
@@ -56,6 +69,7 @@ class DemEngine {
       require_non_negative("sort_every_rebuilds", sort_every_rebuilds);
       require_non_negative("check_every_steps", check_every_steps);
       require_positive("max_speed", max_speed);
+      require_non_negative("threads", threads);
     }
   };
 
@@ -68,7 +82,11 @@ class DemEngine {
     validate_particles();
     const real smallest = store_.size() > 0 ? store_.radius.minCoeff() : 0.0;
     if (params_.skin == 0.0) params_.skin = 0.4 * smallest;
-    broad_phase_ = BroadPhase(typename BroadPhase::Params{params_.skin});
+    threads_ = resolve_threads(params_.threads);
+    typename BroadPhase::Params search_params{};
+    search_params.skin = params_.skin;
+    search_params.max_threads = threads_;
+    broad_phase_ = BroadPhase(search_params);
     prepare_coefficients();
     check_dt_against_contacts(params_.dt, store_, materials_, params_.dt_guard, model_);
     if constexpr (has_walls) walls_ = domain_walls(domain_);
@@ -162,6 +180,9 @@ class DemEngine {
   Index pair_contact_count() const { return pair_contacts_; }
   Index wall_contact_count() const { return wall_contacts_; }
   Index list_rebuilds() const { return rebuilds_; }
+  // Chunks (OpenMP threads) of the force loops, and of the last rebuild's partition.
+  int threads() const { return threads_; }
+  int force_chunks() const { return static_cast<int>(chunk_begin_.size()) - 1; }
   long long step_count() const { return step_; }
   real time() const { return static_cast<real>(step_) * params_.dt; }
   const Params& params() const { return params_; }
@@ -273,6 +294,7 @@ class DemEngine {
                                    pair_history_.data() + k * history_size);
     }
     if constexpr (has_walls) build_wall_candidates();
+    partition_pairs();
   }
 
   static void permute_columns(Matrix3X& field, const std::vector<Index>& order) {
@@ -303,45 +325,107 @@ class DemEngine {
     }
   }
 
-  void reset_forces() {
-    const Index n = store_.size();
-    for (Index i = 0; i < n; ++i) store_.force.col(i) = store_.mass(i) * params_.gravity;
-    if constexpr (integrates_rotation) store_.torque.setZero();
+  static int resolve_threads(int requested) {
+#ifdef _OPENMP
+    return requested > 0 ? requested : omp_get_max_threads();
+#else
+    (void)requested;
+    return 1;
+#endif
   }
 
-  const Coefficients& pair_coefficients(Index i, Index j) const {
-    if (single_material_) return pair_coefficients_[0];
-    const int m = materials_.size();
-    return pair_coefficients_[static_cast<std::size_t>(store_.material[static_cast<std::size_t>(i)] * m +
-                                                       store_.material[static_cast<std::size_t>(j)])];
-  }
+  // Fewer particles than this per chunk: the chunks' set-up costs more than the threads save.
+  static constexpr Index min_particles_per_chunk = 2000;
 
-  template <bool Periodic>
-  void pair_loop() {
+  // Cuts the particles into contiguous chunks of about equal work (candidates + particles) and
+  // records, for chunk t > 0, the index window [lo, hi) its pairs write to.
+  void partition_pairs() {
     const Index n = store_.size();
     const auto& off = broad_phase_.offsets();
     const auto& nb = broad_phase_.neighbors();
+    const int team = static_cast<int>(std::max<Index>(1, std::min<Index>(threads_, n / min_particles_per_chunk)));
+    chunk_begin_.assign(static_cast<std::size_t>(team + 1), n);
+    chunk_begin_[0] = 0;
+    const Index work = off[static_cast<std::size_t>(n)] + n;
+    Index i = 0;
+    for (int t = 1; t < team; ++t) {
+      const Index target = work * t / team;
+      while (i < n && off[static_cast<std::size_t>(i)] + i < target) ++i;
+      chunk_begin_[static_cast<std::size_t>(t)] = i;
+    }
+    if (buffers_.size() < static_cast<std::size_t>(team)) buffers_.resize(static_cast<std::size_t>(team));
+    for (int t = 1; t < team; ++t) {
+      ForceBuffer& b = buffers_[static_cast<std::size_t>(t)];
+      const Index i0 = chunk_begin_[static_cast<std::size_t>(t)], i1 = chunk_begin_[static_cast<std::size_t>(t + 1)];
+      b.lo = i0;
+      b.hi = i1;
+      for (Index k = off[static_cast<std::size_t>(i0)]; k < off[static_cast<std::size_t>(i1)]; ++k) {
+        const Index j = nb[static_cast<std::size_t>(k)];
+        b.lo = std::min(b.lo, j);
+        b.hi = std::max(b.hi, j + 1);
+      }
+      b.force.resize(static_cast<std::size_t>(3 * (b.hi - b.lo)));
+      if constexpr (integrates_rotation) b.torque.resize(static_cast<std::size_t>(3 * (b.hi - b.lo)));
+    }
+    for (std::size_t t = static_cast<std::size_t>(team); t < buffers_.size(); ++t) buffers_[t] = ForceBuffer{};
+  }
+
+  int chunk_count() const { return chunk_begin_.size() > 1 ? static_cast<int>(chunk_begin_.size()) - 1 : 1; }
+
+  void reset_forces() {
+    const Index n = store_.size();
     real* force = store_.force.data();
-    real* torque = store_.torque.data();
+    const real* mass = store_.mass.data();
+    const real gx = params_.gravity[0], gy = params_.gravity[1], gz = params_.gravity[2];
+    const int team = chunk_count();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#endif
+    for (Index i = 0; i < n; ++i) {
+      force[3 * i] = mass[i] * gx;
+      force[3 * i + 1] = mass[i] * gy;
+      force[3 * i + 2] = mass[i] * gz;
+    }
+    if constexpr (integrates_rotation) store_.torque.setZero();
+  }
+
+  // Pair forces of chunk `chunk`; `force`/`torque` hold 3 reals per particle from index `base`.
+  template <bool Periodic>
+  Index pair_range(int chunk, real* force, real* torque, Index base) {
+    const Index i0 = chunk_begin_[static_cast<std::size_t>(chunk)];
+    const Index i1 = chunk_begin_[static_cast<std::size_t>(chunk + 1)];
+    const Index* off = broad_phase_.offsets().data();
+    const std::int32_t* nb = broad_phase_.neighbors().data();
     const real* x = store_.position.data();
     const real* v = store_.velocity.data();
     const real* w = store_.angular_velocity.data();
     const real* radius = store_.radius.data();
     const real* mass = store_.mass.data();
+    const std::int32_t* material = store_.material.data();
+    const Coefficients* coefficients = pair_coefficients_.data();
+    const int materials = materials_.size();
+    const bool single = single_material_;
+    real* history_base = nullptr;
+    if constexpr (has_history) history_base = pair_history_.data();
     const real dt = params_.dt;
+    force -= 3 * base;  // index by particle
+    if constexpr (integrates_rotation) torque -= 3 * base;
     Index contacts = 0;
-    for (Index i = 0; i < n; ++i) {
-      const Vec3 xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-      const real ri = radius[i];
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    for (Index i = i0; i < i1; ++i) {
+      const real xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+      const real ri = radius[i], mi = mass[i];
+      real fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
       for (Index k = off[i]; k < off[i + 1]; ++k) {
-        const Index j = nb[static_cast<std::size_t>(k)];
-        Vec3 d(x[3 * j] - xi[0], x[3 * j + 1] - xi[1], x[3 * j + 2] - xi[2]);
+        const Index j = nb[k];
+        Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);
         if constexpr (Periodic) d = domain_.minimum_image(d);
-        const real rsum = ri + radius[j];
+        const real rj = radius[j];
+        const real rsum = ri + rj;
         const real dist2 = d.squaredNorm();
         if (dist2 >= rsum * rsum) {
-          if constexpr (has_history) clear_history(pair_history_.data() + k * history_size);
+          // A contact that ended must restart from zero; most candidates were never touching,
+          // so the stores are skipped when the history is already zero (docs/performance.md).
+          if constexpr (has_history) clear_history_if_set(history_base + k * history_size);
           continue;
         }
         ++contacts;
@@ -349,36 +433,83 @@ class DemEngine {
         contact::PairGeometry g;
         g.normal = d / dist;
         g.overlap = rsum - dist;
-        g.effective_radius = ri * radius[j] / rsum;
-        g.effective_mass = mass[i] * mass[j] / (mass[i] + mass[j]);
+        g.effective_radius = ri * rj / rsum;
+        g.effective_mass = mi * mass[j] / (mi + mass[j]);
         g.contact_velocity = Vec3(v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1], v[3 * i + 2] - v[3 * j + 2]);
         if constexpr (integrates_rotation) {
-          const Vec3 spin = ri * Vec3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) +
-                            radius[j] * Vec3(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
+          const Vec3 spin = ri * Vec3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) + rj * Vec3(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
           g.contact_velocity += spin.cross(g.normal);
         }
         real* history = nullptr;
-        if constexpr (has_history) history = pair_history_.data() + k * history_size;
-        const contact::ContactForce f = model_.evaluate(g, pair_coefficients(i, j), history, dt);
-        fi += f.force;
+        if constexpr (has_history) history = history_base + k * history_size;
+        const Coefficients& c =
+            single ? coefficients[0] : coefficients[static_cast<std::size_t>(material[i] * materials + material[j])];
+        const contact::ContactForce f = model_.evaluate(g, c, history, dt);
+        fi0 += f.force[0];
+        fi1 += f.force[1];
+        fi2 += f.force[2];
         force[3 * j] -= f.force[0];
         force[3 * j + 1] -= f.force[1];
         force[3 * j + 2] -= f.force[2];
         if constexpr (integrates_rotation) {
           const Vec3 arm_torque = g.normal.cross(f.tangential);
-          ti += ri * arm_torque;
-          torque[3 * j] += radius[j] * arm_torque[0];
-          torque[3 * j + 1] += radius[j] * arm_torque[1];
-          torque[3 * j + 2] += radius[j] * arm_torque[2];
+          ti0 += ri * arm_torque[0];
+          ti1 += ri * arm_torque[1];
+          ti2 += ri * arm_torque[2];
+          torque[3 * j] += rj * arm_torque[0];
+          torque[3 * j + 1] += rj * arm_torque[1];
+          torque[3 * j + 2] += rj * arm_torque[2];
         }
       }
-      force[3 * i] += fi[0];
-      force[3 * i + 1] += fi[1];
-      force[3 * i + 2] += fi[2];
+      force[3 * i] += fi0;
+      force[3 * i + 1] += fi1;
+      force[3 * i + 2] += fi2;
       if constexpr (integrates_rotation) {
-        torque[3 * i] += ti[0];
-        torque[3 * i + 1] += ti[1];
-        torque[3 * i + 2] += ti[2];
+        torque[3 * i] += ti0;
+        torque[3 * i + 1] += ti1;
+        torque[3 * i + 2] += ti2;
+      }
+    }
+    return contacts;
+  }
+
+  template <bool Periodic>
+  void pair_loop() {
+    const int team = chunk_count();
+    if (team == 1) {
+      if (chunk_begin_.size() < 2) chunk_begin_ = {0, store_.size()};
+      pair_contacts_ = pair_range<Periodic>(0, store_.force.data(), store_.torque.data(), 0);
+      return;
+    }
+    Index contacts = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(team) reduction(+ : contacts)
+#endif
+    for (int t = 0; t < team; ++t) {
+      if (t == 0) {
+        contacts += pair_range<Periodic>(0, store_.force.data(), store_.torque.data(), 0);
+      } else {
+        ForceBuffer& b = buffers_[static_cast<std::size_t>(t)];
+        std::fill(b.force.begin(), b.force.end(), 0.0);
+        if constexpr (integrates_rotation) std::fill(b.torque.begin(), b.torque.end(), 0.0);
+        contacts += pair_range<Periodic>(t, b.force.data(), b.torque.data(), b.lo);
+      }
+    }
+    // Per particle, the buffers in chunk order: the same sums whichever thread ran what.
+    const Index n = store_.size();
+    real* force = store_.force.data();
+    real* torque = store_.torque.data();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team)
+#endif
+    for (Index i = 0; i < n; ++i) {
+      for (int t = 1; t < team; ++t) {
+        const ForceBuffer& b = buffers_[static_cast<std::size_t>(t)];
+        if (i < b.lo || i >= b.hi) continue;
+        const std::size_t at = static_cast<std::size_t>(3 * (i - b.lo));
+        for (int a = 0; a < 3; ++a) force[3 * i + a] += b.force[at + a];
+        if constexpr (integrates_rotation)
+          for (int a = 0; a < 3; ++a) torque[3 * i + a] += b.torque[at + a];
       }
     }
     pair_contacts_ = contacts;
@@ -386,7 +517,11 @@ class DemEngine {
 
   void wall_loop() {
     const Index n = store_.size();
+    const int team = chunk_count();
     Index contacts = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1) reduction(+ : contacts)
+#endif
     for (Index i = 0; i < n; ++i) {
       for (Index k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
         const auto& wall = walls_[static_cast<std::size_t>(wall_index_[static_cast<std::size_t>(k)])];
@@ -396,7 +531,7 @@ class DemEngine {
         if (!contact::wall_contact(wall, store_.position.col(i), store_.velocity.col(i),
                                    integrates_rotation ? Vec3(store_.angular_velocity.col(i)) : Vec3::Zero(),
                                    store_.radius(i), store_.mass(i), g)) {
-          if constexpr (has_history) clear_history(history);
+          if constexpr (has_history) clear_history_if_set(history);
           continue;
         }
         ++contacts;
@@ -409,15 +544,34 @@ class DemEngine {
     wall_contacts_ = contacts;
   }
 
-  static void clear_history(real* h) {
+  static void clear_history_if_set(real* h) {
+#ifdef FLUIDBED_DEM_ALWAYS_CLEAR_HISTORY  // the unconditional stores, kept to measure the skip
     for (int c = 0; c < history_size; ++c) h[c] = 0.0;
+#else
+    bool set = false;
+    for (int c = 0; c < history_size; ++c) set = set || h[c] != 0.0;
+    if (set)
+      for (int c = 0; c < history_size; ++c) h[c] = 0.0;
+#endif
   }
 
   void compute_accelerations() {
     const Index n = store_.size();
-    for (Index i = 0; i < n; ++i) acceleration_.col(i) = store_.force.col(i) * store_.inverse_mass(i);
-    if constexpr (integrates_rotation)
-      for (Index i = 0; i < n; ++i) angular_acceleration_.col(i) = store_.torque.col(i) * store_.inverse_inertia(i);
+    const int team = chunk_count();
+    const real* force = store_.force.data();
+    const real* torque = store_.torque.data();
+    const real* inverse_mass = store_.inverse_mass.data();
+    const real* inverse_inertia = store_.inverse_inertia.data();
+    real* a = acceleration_.data();
+    real* alpha = angular_acceleration_.data();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#endif
+    for (Index i = 0; i < n; ++i) {
+      for (int c = 0; c < 3; ++c) a[3 * i + c] = force[3 * i + c] * inverse_mass[i];
+      if constexpr (integrates_rotation)
+        for (int c = 0; c < 3; ++c) alpha[3 * i + c] = torque[3 * i + c] * inverse_inertia[i];
+    }
   }
 
   particles::ParticleStore store_;
@@ -439,6 +593,14 @@ class DemEngine {
   Index rebuilds_ = 0;
   Index pair_contacts_ = 0, wall_contacts_ = 0;
   bool force_rebuild_ = false;
+  // Chunk t > 0's pair forces and torques on particles [lo, hi), 3 reals each.
+  struct ForceBuffer {
+    Index lo = 0, hi = 0;
+    std::vector<real> force, torque;
+  };
+  int threads_ = 1;
+  std::vector<Index> chunk_begin_;
+  std::vector<ForceBuffer> buffers_;
   bool initial_forces_done_ = false;
 };
 

@@ -168,6 +168,9 @@ class SoundWaveBed {
     bc.set(fluid::Face::y_lower, fluid::MassFlowInlet(inlet));
     fluid::RiemannOutlet::Params outlet;
     outlet.ambient_pressure = config_.ambient_pressure();
+    // The steady outflow leaves at the inlet's superficial velocity (eps = 1 in the freeboard);
+    // with u_inf = 0 the outlet would sit rho a U (~3 Pa) above ambient.
+    outlet.far_field_velocity = config_.inlet_velocity();
     bc.set(fluid::Face::y_upper, fluid::RiemannOutlet(outlet));
     auto scene = std::make_unique<Scene>(store, table, domain_, grid_, bc, params);
     scene->gas().set_hydrostatic(config_.ambient_pressure(), Vec3(0.0, domain_.upper[1], 0.0));

@@ -107,9 +107,9 @@ double noise_after(double courant, int steps) {
 
 TEMPLATE_TEST_CASE("grid-scale noise decays below the AB3 limit and grows above it", "[fluid][stability]",
                    FirstOrder, Muscl<VanLeer>) {
-  // Initial |u| of the noise is ~1e-6 a = 3e-4 m/s once the density noise turns into sound.
-  // Below the limit the limiter/upwinding damps the grid-scale part; at 1.25 C_max the
-  // checkerboard mode's AB3 root has |r| > 1 and grows by orders of magnitude in 2000 steps.
+  // The 1e-6 density noise turns into sound of |u| up to ~1e-6 a = 3e-4 m/s. Below the limit the
+  // upwind dissipation damps its grid-scale part (measured max |u| 1e-6 to 3e-5 m/s after 2000
+  // steps); at 1.25 C_max the checkerboard mode's AB3 root has |r| > 1 and grows without bound.
   const double limit = TestType::ab3_cfl_limit;
   const double below = noise_after<TestType>(0.95 * limit, 2000);
   const double above = noise_after<TestType>(1.25 * limit, 2000);
