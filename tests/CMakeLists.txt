@@ -59,3 +59,25 @@ add_test(NAME package_consumer
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)
+
+# Every example driver also runs as a short smoke test (tiny inputs), plus rejection of bad options.
+if(FLUIDBED_BUILD_EXAMPLES)
+  set(_smoke ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+  file(MAKE_DIRECTORY ${_smoke})
+  add_test(NAME example_two_particle_collision COMMAND two_particle_collision --speed 0.1)
+  add_test(NAME example_table6_check COMMAND table6 --check)
+  add_test(NAME example_gas_column_acoustics
+           COMMAND gas_column_acoustics --length 0.5 --cells 50 --periods 3 --output ${_smoke}/gas_probe.csv)
+  add_test(NAME example_settle_bed
+           COMMAND settle_bed --particles 400 --width 0.9e-3 --height 4e-3 --out ${_smoke}/settle_bed)
+  add_test(NAME example_sound_wave_bed
+           COMMAND sound_wave_bed --particles 1500 --cells-y 30 --ramp-time 0.0005 --fluidize-time 0.002
+                   --record-time 0.001 --probe-every 5 --threads 1 --quiet --out ${_smoke}/sound_wave)
+  add_test(NAME example_rejects_unknown_option COMMAND sound_wave_bed --no-such-option)
+  add_test(NAME example_rejects_malformed_number COMMAND sound_wave_bed --dt 1e-7x)
+  add_test(NAME example_rejects_out_of_range COMMAND sound_wave_bed --particle-density -5)
+  set_tests_properties(example_rejects_unknown_option example_rejects_malformed_number example_rejects_out_of_range
+                       PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(example_two_particle_collision example_table6_check example_gas_column_acoustics
+                       example_settle_bed example_sound_wave_bed PROPERTIES TIMEOUT 600)
+endif()

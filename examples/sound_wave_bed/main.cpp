@@ -109,8 +109,7 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     examples::RunFacts facts{bed, fluidized_drop, study.bed_weight_per_area(scene->particles()), wall,
                              scene->step_count(), static_cast<Index>(scene->particles().size())};
-    examples::report(out, config, probes, facts, opt);
-    return 0;
+    return examples::report(out, config, probes, facts, opt) ? 0 : 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sound_wave_bed: %s\n", e.what());
     return 2;

@@ -95,7 +95,9 @@ inline void bed_series(const scene::SoundWaveProbes& probes, real bed_height, an
   fill(velocity, u_rows, probes.particle_velocity);
 }
 
-inline void report(const std::filesystem::path& out, const scene::SoundWaveConfig& config,
+// Returns false (after writing probes.csv and a summary with "fit_error") when the probes
+// cannot be fitted, e.g. a bed too short or a recording too brief.
+inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfig& config,
                    const scene::SoundWaveProbes& probes, const RunFacts& facts, const io::Options& options) {
   {
     analysis::ProbeCsvWriter csv((out / "probes.csv").string());
@@ -109,7 +111,22 @@ inline void report(const std::filesystem::path& out, const scene::SoundWaveConfi
   fit_options.time_origin = 0.0;
   fit_options.bottom = 0.0;
   fit_options.height_guess = facts.bed.height;
-  const analysis::StandingWaveFit fit = analysis::fit_standing_wave(pressure, velocity, fit_options);
+  analysis::StandingWaveFit fit;
+  try {
+    fit = analysis::fit_standing_wave(pressure, velocity, fit_options);
+  } catch (const std::exception& e) {
+    io::write_json((out / "summary.json").string(),
+                   io::Json::object({{"case", config.case_name},
+                                     {"particles", (long long)facts.particles},
+                                     {"bed_height_measured_m", facts.bed.height},
+                                     {"voidage", facts.bed.voidage},
+                                     {"fit_error", std::string(e.what())},
+                                     {"steps", facts.steps},
+                                     {"wall_seconds", facts.wall_seconds}}));
+    std::fprintf(stderr, "sound_wave_bed: the standing-wave fit failed: %s\n  (probes are in %s/probes.csv)\n", e.what(),
+                 out.string().c_str());
+    return false;
+  }
   analysis::write_fit_json((out / "fit.json").string(), fit, pressure, velocity);
   analysis::BedProperties props;
   props.voidage = facts.bed.voidage;
@@ -174,6 +191,7 @@ inline void report(const std::filesystem::path& out, const scene::SoundWaveConfi
     if (std::system(cmd.c_str()) != 0) std::printf("  plots: the plot script failed (%s)\n", cmd.c_str());
   }
   std::printf("  wrote %s/{summary.json, fit.json, probes.csv, *.vtk, *.png}\n", out.string().c_str());
+  return true;
 }
 
 }  // namespace examples

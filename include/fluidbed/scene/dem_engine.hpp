@@ -269,6 +269,9 @@ class DemEngine {
     const bool first = rebuilds_ == 0;
     if (!first && !force_rebuild_ && !broad_phase_.needs_rebuild(store_.position, store_.radius, domain_)) return;
     force_rebuild_ = false;
+    // A NaN or a particle that left the box makes the broad phase rebuild at once: report it
+    // as a run failure (step, particle id, quantity) rather than as a search input error.
+    if (!first) check_state();
     if constexpr (has_history) {
       pair_snapshot_.capture(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.id);
       if constexpr (has_walls) wall_snapshot_.capture(wall_offsets_, wall_index_, wall_history_, store_.id, false);
