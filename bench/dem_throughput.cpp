@@ -42,6 +42,10 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   if (opt.real("skin") > 0) params.skin = opt.real("skin");
   params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
   params.threads = static_cast<int>(opt.integer("threads"));
+  const std::string kernel = opt.string("pair_kernel");
+  params.pair_kernel = kernel == "blocked"       ? scene::PairKernel::blocked
+                       : kernel == "single_pass" ? scene::PairKernel::single_pass
+                                                 : scene::PairKernel::automatic;
   // The engine takes the store over: peak memory (/usr/bin/time -v) is then the engine's own.
   scene::DemEngine<Recipe> engine(std::move(input), table, domain, params);
   const particles::ParticleStore& store = engine.particles();
@@ -124,6 +128,8 @@ int main(int argc, char** argv) {
   opt.add_string("output", "", "write the final particle state here (empty: no)");
   opt.add_int("relax", 0, "settle an --input bed first (1 g, builder's low restitution; 0: no), then cache it in --state", 0, 1);
   opt.add_string("recipe", "paper", "contact model", {"paper", "frictionless"});
+  opt.add_string("pair_kernel", "automatic", "pair-force kernel (automatic: blocked under -fno-math-errno)",
+                 {"automatic", "single_pass", "blocked"});
   try {
     if (!opt.parse(argc, argv)) {
       std::printf("%s", opt.help().c_str());

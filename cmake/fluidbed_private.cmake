@@ -1,7 +1,8 @@
 # Flags for fluidbed's own tests, examples and benches only (never on the INTERFACE target).
 add_library(fluidbed_private INTERFACE)
 target_link_libraries(fluidbed_private INTERFACE fluidbed::fluidbed)
-target_compile_options(fluidbed_private INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+target_compile_options(fluidbed_private INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -fno-math-errno)  # lets GCC vectorise std::sqrt in the contact kernels (we never read errno)
 if(FLUIDBED_NATIVE)
   target_compile_options(fluidbed_private INTERFACE -march=native)
 endif()

@@ -2,6 +2,8 @@
 // is too short for a resolved standing wave, so this checks the pipeline's physics invariants;
 // the quick case (tagged [long]) checks the wave itself against eq. 2.
 #include <fluidbed/analysis/sound_wave_summary.hpp>
+#include <fluidbed/analysis/standing_wave_fit.hpp>
+#include <fluidbed/scene/bed_measures.hpp>
 #include <fluidbed/scene/sound_wave_bed.hpp>
 
 #include <catch2/catch.hpp>
@@ -14,6 +16,9 @@ TEST_CASE("sound-wave pipeline on a tiny bed: fluidized pressure drop, lift dist
           "[physics][sound_wave]") {
   scene::SoundWaveConfig config = scene::SoundWaveConfig::for_case("quick");
   config.particles = 1500;        // a ~4 mm bed, 7 cell rows
+  config.cells_x = 2;             // two cells across, voidage every step, full fluidize time
+  config.voidage_every = 1;
+  config.steady_tolerance = 0.0;
   config.cells_y = 30;            // 18 mm domain
   config.ramp_time = 0.001;
   config.fluidize_time = 0.005;
@@ -26,9 +31,9 @@ TEST_CASE("sound-wave pipeline on a tiny bed: fluidized pressure drop, lift dist
   auto scene = study.make_scene(settled);
   const real gas_mass_0 = scene->gas().total_mass();
   study.fluidize(*scene, quiet);
-  // Above U_mf the bed's pressure drop carries its buoyant weight (SPEC §11). The gas/particle
-  // pressure-force split is consistent only to second order where eps jumps inside a cell (the
-  // bed surface): measured deficit 14 % for a 3-row bed, 0.6 % for 11 rows; 5 % for 7 rows.
+  // Above U_mf the bed's pressure drop carries its buoyant weight (SPEC §11). Gas and particle
+  // pressure forces telescope (tests/physics/pressure_partition_test.cpp); measured -2.3 % here
+  // (7 rows; -5 % before that fix): the bed's bottom row on the inlet face and the 5 ms window.
   const real weight = study.bed_weight_per_area(scene->particles());
   INFO("pressure drop " << study.pressure_drop(*scene) << " Pa, bed weight " << weight << " Pa");
   CHECK(study.pressure_drop(*scene) == Approx(weight).epsilon(0.05));
@@ -49,4 +54,40 @@ TEST_CASE("sound-wave pipeline on a tiny bed: fluidized pressure drop, lift dist
   real vy = 0.0;
   for (Index i = 0; i < scene->particles().size(); ++i) vy += scene->particles().velocity(1, i);
   CHECK(vy < 0.0);
+}
+
+// The default quick case end to end (about 5-10 CPU minutes, so [long]): the standing wave's
+// frequency gives u_s = 2 omega h / pi with h the bed's measured height (the paper's estimator),
+// within 5 % of eq. 2 at the bed's own voidage (issue 5's target: the linear two-phase theory of
+// SPEC §3.3 puts consistent model A within 0.2 % of eq. 2; 5 % allows the bed's loose top and
+// voidage profile), and the impedance P0/Up0 within 15 % of rho_m u_s (SPEC §12.3).
+TEST_CASE("sound-wave quick case: speed of sound and impedance against eq. 2", "[physics][sound_wave][long]") {
+  const scene::SoundWaveConfig config = scene::SoundWaveConfig::for_case("quick");
+  scene::SoundWaveBed<> study(config);
+  io::Progress quiet(false);
+  auto scene = study.make_scene(study.settle(quiet));
+  study.fluidize(*scene, quiet);
+  const scene::BedSummary bed = scene::summarize_bed(scene->particles(), study.domain());
+  study.lift(*scene);
+  const auto probes = study.record(*scene, quiet);
+  analysis::ProbeSeries pressure, velocity;
+  scene::bed_probe_series(probes, bed.height, pressure, velocity);
+  analysis::StandingWaveFitOptions options;
+  options.time_origin = 0.0;
+  options.bottom = 0.0;
+  options.height_guess = bed.height;
+  const auto fit = analysis::fit_standing_wave(pressure, velocity, options);
+  analysis::BedProperties props;
+  props.voidage = bed.voidage;
+  props.minimum_fluidization_velocity = config.minimum_fluidization_velocity;
+  props.gas.gas_density = config.gas_density;
+  props.gas.gas_temperature = config.temperature;
+  props.gas.solid_density = config.material.density;
+  props.gas.gas_constant = config.gas_constant;
+  const auto e = analysis::estimate_sound_wave(fit, props);
+  const real from_omega = 2.0 * e.omega.value * bed.height / pi;
+  INFO("h " << bed.height << " m, eps " << bed.voidage << ", omega " << e.omega.value << " rad/s, u_s " << from_omega
+            << " m/s vs eq. 2 " << e.speed_theory_eq2 << " m/s, impedance ratio " << e.impedance_ratio);
+  CHECK(from_omega == Approx(e.speed_theory_eq2).epsilon(0.05));
+  CHECK(e.impedance_ratio == Approx(1.0).epsilon(0.15));
 }

@@ -7,6 +7,8 @@
 //   3. tangential: F_t from the history, capped at mu |F_n| with the *total* F_n of step 2
 //                  (in the tensile phase of an unclamped dashpot |F_n| is the pull's magnitude).
 // Force on i: -F_n n + F_t (n from i to j); see geometry.hpp for every sign convention.
+// evaluate_lane() is the same composition on plain reals (PairLane, Real3 history), which the
+// engine's blocked pair kernel vectorises across contacts; evaluate() wraps it for Eigen types.
 // Null roles (DampingNone, TangentialNone) are removed by `if constexpr`; their empty
 // Coefficients cost no bytes (empty-base folding), and history_size / needs_rotation follow.
 // A damping role is exact for one normal law only (SPEC §5.2-5.3): a mismatch fails to compile.
@@ -96,22 +98,38 @@ class ContactModel {
   // by the engine, zero when the contact starts (may be nullptr when history_size == 0);
   // it is updated, so call once per contact per step. dt [s] is the time step.
   FLUIDBED_ALWAYS_INLINE ContactForce evaluate(const PairGeometry& g, const Coefficients& c, real* history, real dt) const {
+    Real3 xi{{0.0, 0.0, 0.0}};
+    if constexpr (Tangential::history_size > 0)
+      for (int a = 0; a < 3; ++a) xi[a] = history[a];
+    const LaneForce f = evaluate_lane(g, c, xi, dt);
+    if constexpr (Tangential::history_size > 0)
+      for (int a = 0; a < 3; ++a) history[a] = xi[a];
+    ContactForce out;
+    out.force = Vec3(f.force[0], f.force[1], f.force[2]);
+    out.tangential = Vec3(f.tangential[0], f.tangential[1], f.tangential[2]);
+    return out;
+  }
+  // The same on plain reals (G: PairGeometry or PairLane; the engine's SIMD pair kernel). xi
+  // holds the history_size (0 or 3) history reals, updated in place.
+  template <class G>
+  FLUIDBED_ALWAYS_INLINE LaneForce evaluate_lane(const G& g, const Coefficients& c, Real3& xi, real dt) const {
+    static_assert(history_size == 0 || history_size == 3, "evaluate_lane carries 3 history reals");
     NormalResponse response = normal_.evaluate(g, c.normal_part());
     if constexpr (Damping::enabled) {
       response.force += damping_.force(g, response, c.damping_part());
-      if (damping_.params.clamp_tensile) response.force = std::max(response.force, real(0));
+      if (damping_.params.clamp_tensile) response.force = response.force < real(0) ? real(0) : response.force;  // std::max
     }
-    ContactForce out;
-    out.force = -response.force * g.normal;
+    LaneForce out;
+    for (int a = 0; a < 3; ++a) out.force[a] = -response.force * g.normal[a];
     if constexpr (Tangential::enabled) {
       if constexpr (Tangential::needs_contact_radius && !Normal::computes_contact_radius)
         response.contact_radius = std::sqrt(g.effective_radius * g.overlap);
-      out.tangential = tangential_.force(g, response, c.tangential_part(), history, dt);
-      out.force += out.tangential;
+      out.tangential = tangential_.force_lane(g, response, c.tangential_part(), xi, dt);
+      for (int a = 0; a < 3; ++a) out.force[a] += out.tangential[a];
     } else {
-      (void)history;
+      (void)xi;
       (void)dt;
-      out.tangential.setZero();
+      for (int a = 0; a < 3; ++a) out.tangential[a] = 0.0;
     }
     return out;
   }

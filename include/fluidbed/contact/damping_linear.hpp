@@ -34,7 +34,8 @@ struct DampingLinear {
     return Coefficients{2.0 * damping_ratio_from_restitution(pair.restitution)};
   }
 
-  FLUIDBED_ALWAYS_INLINE real force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c) const {
+  template <class G>  // PairGeometry or PairLane
+  FLUIDBED_ALWAYS_INLINE real force(const G& g, const NormalResponse& normal, const Coefficients& c) const {
     return c.two_zeta * std::sqrt(g.effective_mass * normal.secant_stiffness) * approach_speed(g);
   }
 

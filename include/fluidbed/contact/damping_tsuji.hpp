@@ -41,7 +41,8 @@ struct DampingTsuji {
   }
 
   // Dashpot force F_d [N] (> 0 repulsive), added to the elastic normal force.
-  FLUIDBED_ALWAYS_INLINE real force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c) const {
+  template <class G>  // PairGeometry or PairLane
+  FLUIDBED_ALWAYS_INLINE real force(const G& g, const NormalResponse& normal, const Coefficients& c) const {
     return c.alpha * std::sqrt(g.effective_mass * normal.secant_stiffness) * approach_speed(g);
   }
 

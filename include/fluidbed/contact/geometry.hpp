@@ -41,6 +41,31 @@ struct PairGeometry {
   Vec3 contact_velocity = Vec3::Zero();  // v_ij [m s^-1]
 };
 
+// Three reals in a plain struct. The engine's pair kernel evaluates several contacts at once
+// (SIMD lanes), and GCC 12 vectorises loops over plain structs passed by value or reference,
+// not over Eigen objects or local arrays passed by pointer.
+struct Real3 {
+  real v[3];
+  FLUIDBED_ALWAYS_INLINE real& operator[](int a) { return v[a]; }
+  FLUIDBED_ALWAYS_INLINE const real& operator[](int a) const { return v[a]; }
+};
+
+// PairGeometry in plain reals, for the pair kernel. Every role reads a geometry G through
+// g.normal[a], g.contact_velocity[a] and the scalars, so it accepts either type.
+struct PairLane {
+  Real3 normal;              // unit, from i to j
+  real overlap;              // delta > 0 [m]
+  real effective_radius;     // R* [m]
+  real effective_mass;       // m* [kg]
+  Real3 contact_velocity;    // v_ij [m s^-1]
+};
+
+// ContactForce in plain reals (ContactModel::evaluate_lane).
+struct LaneForce {
+  Real3 force;       // on particle i [N]
+  Real3 tangential;  // tangential part [N]
+};
+
 struct ContactForce {
   Vec3 force = Vec3::Zero();       // total contact force on particle i [N]; j receives -force
   Vec3 tangential = Vec3::Zero();  // tangential part of `force` [N]; tau_i = R_i n x tangential
@@ -69,12 +94,23 @@ struct SphereState {
   real mass = 0.0;                       // [kg]
 };
 
-// Relative normal speed d(delta)/dt = v_ij . n (> 0 approaching).
-FLUIDBED_ALWAYS_INLINE real approach_speed(const PairGeometry& g) { return g.contact_velocity.dot(g.normal); }
+// Relative normal speed d(delta)/dt = v_ij . n (> 0 approaching); G: PairGeometry or PairLane.
+template <class G>
+FLUIDBED_ALWAYS_INLINE real approach_speed(const G& g) {
+  return g.contact_velocity[0] * g.normal[0] + g.contact_velocity[1] * g.normal[1] + g.contact_velocity[2] * g.normal[2];
+}
 
 // Tangential part of the contact velocity, v_t = v_ij - (v_ij . n) n.
+template <class G>
+FLUIDBED_ALWAYS_INLINE Real3 tangential_velocity_lane(const G& g) {
+  const real vn = approach_speed(g);
+  Real3 out;
+  for (int a = 0; a < 3; ++a) out[a] = g.contact_velocity[a] - vn * g.normal[a];
+  return out;
+}
 FLUIDBED_ALWAYS_INLINE Vec3 tangential_velocity(const PairGeometry& g) {
-  return g.contact_velocity - approach_speed(g) * g.normal;
+  const Real3 t = tangential_velocity_lane(g);
+  return Vec3(t[0], t[1], t[2]);
 }
 
 // Fills `out` and returns true when spheres i and j overlap (SPEC §5: 1/R* = 1/R_i + 1/R_j,

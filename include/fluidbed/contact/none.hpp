@@ -21,7 +21,8 @@ struct DampingNone {
   DampingNone() = default;
   explicit DampingNone(const Params&) {}
   Coefficients coefficients(const particles::PairMaterial&) const { return {}; }
-  real force(const PairGeometry&, const NormalResponse&, const Coefficients&) const { return 0.0; }
+  template <class G>
+  real force(const G&, const NormalResponse&, const Coefficients&) const { return 0.0; }
   Params params;
 };
 
@@ -39,6 +40,10 @@ struct TangentialNone {
   Coefficients coefficients(const particles::PairMaterial&) const { return {}; }
   Vec3 force(const PairGeometry&, const NormalResponse&, const Coefficients&, real*, real) const {
     return Vec3::Zero();
+  }
+  template <class G>
+  Real3 force_lane(const G&, const NormalResponse&, const Coefficients&, Real3&, real) const {
+    return Real3{{0.0, 0.0, 0.0}};
   }
   Params params;
 };

@@ -61,7 +61,8 @@ struct NormalHertz {
     return Coefficients{(4.0 / 3.0) * pair.effective_young_modulus};
   }
 
-  FLUIDBED_ALWAYS_INLINE NormalResponse evaluate(const PairGeometry& g, const Coefficients& c) const {
+  template <class G>  // PairGeometry or PairLane
+  FLUIDBED_ALWAYS_INLINE NormalResponse evaluate(const G& g, const Coefficients& c) const {
     NormalResponse r;
     r.contact_radius = std::sqrt(g.effective_radius * g.overlap);
     r.secant_stiffness = c.modulus_factor * r.contact_radius;

@@ -50,7 +50,8 @@ struct NormalHooke {
     return Coefficients{params.stiffness};
   }
 
-  FLUIDBED_ALWAYS_INLINE NormalResponse evaluate(const PairGeometry& g, const Coefficients& c) const {
+  template <class G>  // PairGeometry or PairLane
+  FLUIDBED_ALWAYS_INLINE NormalResponse evaluate(const G& g, const Coefficients& c) const {
     NormalResponse r;
     r.secant_stiffness = c.stiffness;
     r.force = c.stiffness * g.overlap;

@@ -64,13 +64,20 @@ struct TangentialMindlin {
   // F_t on particle i; `normal.contact_radius` must hold sqrt(R* delta).
   FLUIDBED_ALWAYS_INLINE Vec3 force(const PairGeometry& g, const NormalResponse& normal, const Coefficients& c, real* history,
              real dt) const {
-    TangentialSpring spring;
-    spring.normal = g.normal;
-    spring.velocity = tangential_velocity(g);
-    spring.stiffness = c.shear_factor * normal.contact_radius;
-    spring.damping = c.dashpot_factor * std::sqrt(g.effective_mass * normal.contact_radius);
-    spring.force_limit = c.friction * std::abs(normal.force);
-    return tangential_spring_force(spring, history, dt);
+    Real3 xi{{history[0], history[1], history[2]}};
+    const Real3 f = force_lane(g, normal, c, xi, dt);
+    for (int a = 0; a < 3; ++a) history[a] = xi[a];
+    return Vec3(f[0], f[1], f[2]);
+  }
+  // The same on plain reals (G: PairGeometry or PairLane); xi is the history, updated.
+  template <class G>
+  FLUIDBED_ALWAYS_INLINE Real3 force_lane(const G& g, const NormalResponse& normal, const Coefficients& c, Real3& xi,
+                                          real dt) const {
+    const Real3 velocity = tangential_velocity_lane(g);
+    const real stiffness = c.shear_factor * normal.contact_radius;
+    const real damping = c.dashpot_factor * std::sqrt(g.effective_mass * normal.contact_radius);
+    const real force_limit = c.friction * std::abs(normal.force);
+    return tangential_spring_step(g.normal, velocity, stiffness, damping, force_limit, xi, dt);
   }
 
   Params params;

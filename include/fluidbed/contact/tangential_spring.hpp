@@ -37,26 +37,50 @@ struct TangentialSpring {
   real force_limit = 0.0;  // mu |F_n| [N]
 };
 
-// Advances the stored displacement xi (3 reals at `history`) and returns F_t on particle i.
-// Branch-free (contacts switch between sticking and sliding unpredictably): with
-// s = min(1, mu|F_n| / |F_trial|), F_t = s F_trial and the reset xi <- -(F_t + eta_t v_t)/k_t
-// equals s xi + (s - 1) (eta_t/k_t) v_t, which leaves a sticking contact's xi unchanged.
-// One shortcut: well inside the Coulomb cone (|F_trial|^2 < (1 - 1e-9) (mu|F_n|)^2, most
-// contacts of a resting bed) s is exactly 1, so its sqrt and two divisions are skipped; the
-// margin is far wider than the rounding of either test, so both paths give the same bits.
-FLUIDBED_ALWAYS_INLINE Vec3 tangential_spring_force(const TangentialSpring& s, real* history, real dt) {
-  Eigen::Map<Vec3> stored(history);
-  const Vec3 xi = rotate_into_tangent_plane(stored, s.normal) + dt * s.velocity;
-  const Vec3 trial = -s.stiffness * xi - s.damping * s.velocity;
-  const real trial_squared = trial.squaredNorm();
-  if (trial_squared < (1.0 - 1e-9) * (s.force_limit * s.force_limit)) {
-    stored = xi;
-    return trial;
+// Advances the stored displacement xi (updated in place) and returns F_t on particle i; n is
+// any type indexed n[0..2] (Vec3, Real3).
+// Branch-free (contacts switch between sticking and sliding unpredictably, and the engine
+// evaluates several contacts at once in SIMD lanes): with s = min(1, mu|F_n| / |F_trial|),
+// F_t = s F_trial and the reset xi <- -(F_t + eta_t v_t)/k_t equals
+// s xi + (s - 1) (eta_t/k_t) v_t. A sticking contact has s = 1 exactly and keeps F_trial and
+// xi unrounded (the sliding expressions are selected away, not multiplied by 1 and 0).
+template <class N>
+FLUIDBED_ALWAYS_INLINE Real3 tangential_spring_step(const N& n, const Real3& velocity, real stiffness, real damping,
+                                                    real force_limit, Real3& xi, real dt) {
+  // xi rotated into the current tangent plane (as rotate_into_tangent_plane), then advanced.
+  const real along = xi[0] * n[0] + xi[1] * n[1] + xi[2] * n[2];
+  Real3 projected;
+  for (int a = 0; a < 3; ++a) projected[a] = xi[a] - along * n[a];
+  const real projected_squared = projected[0] * projected[0] + projected[1] * projected[1] + projected[2] * projected[2];
+  const real xi_squared = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+  const bool turn = projected_squared > 0.0;
+  const real turn_scale = std::sqrt(xi_squared / (turn ? projected_squared : real(1)));
+  const real rotation = turn ? turn_scale : real(0);
+  Real3 advanced, trial;
+  for (int a = 0; a < 3; ++a) advanced[a] = rotation * projected[a] + dt * velocity[a];
+  for (int a = 0; a < 3; ++a) trial[a] = -stiffness * advanced[a] - damping * velocity[a];
+  const real trial_squared = trial[0] * trial[0] + trial[1] * trial[1] + trial[2] * trial[2];
+  const real root = std::sqrt(trial_squared);
+  const real magnitude = root < std::numeric_limits<real>::min() ? std::numeric_limits<real>::min() : root;  // std::max
+  const real ratio = force_limit / magnitude;
+  const bool slides = ratio < real(1);
+  const real scale = slides ? ratio : real(1);
+  const real reset = (scale - 1.0) * damping / (slides ? stiffness : real(1));
+  Real3 out;
+  for (int a = 0; a < 3; ++a) {
+    xi[a] = slides ? scale * advanced[a] + reset * velocity[a] : advanced[a];
+    out[a] = slides ? scale * trial[a] : trial[a];
   }
-  const real magnitude = std::max(std::sqrt(trial_squared), std::numeric_limits<real>::min());
-  const real scale = std::min(real(1), s.force_limit / magnitude);
-  stored = scale * xi + ((scale - 1.0) * s.damping / s.stiffness) * s.velocity;
-  return scale * trial;
+  return out;
+}
+
+// Vec3 form of tangential_spring_step on the 3 reals at `history`.
+FLUIDBED_ALWAYS_INLINE Vec3 tangential_spring_force(const TangentialSpring& s, real* history, real dt) {
+  Real3 xi{{history[0], history[1], history[2]}};
+  const Real3 velocity{{s.velocity[0], s.velocity[1], s.velocity[2]}};
+  const Real3 f = tangential_spring_step(s.normal, velocity, s.stiffness, s.damping, s.force_limit, xi, dt);
+  for (int a = 0; a < 3; ++a) history[a] = xi[a];
+  return Vec3(f[0], f[1], f[2]);
 }
 
 }  // namespace fluidbed::contact

@@ -10,9 +10,13 @@
 // gas momentum rate (it is -S of SPEC eq. 5, S = (1/V_cell) sum f_drag). Because the reaction uses
 // the same weights as the sampling, sum_p f_drag + V_cell sum_c cell_force_density = 0 to round-off.
 // Writing f_drag through F (not beta/(1-eps)) keeps it finite at eps -> 1 (an isolated particle).
-// The gas solver adds the -eps grad p of model A itself; the pressure force is never spread.
+// The gas solver adds the -eps_c grad p_c of model A itself, with grad p_c its face-pressure
+// gradient (fluid/gas_solver.hpp); the particles of cell c, sampling the same grad p_c with the
+// weights, receive -(1 - eps_c) V_cell grad p_c in all, shared by volume. Gas + particles so feel
+// -grad p, which telescopes: momentum is conserved to round-off (scene/coupled_scene.hpp,
+// tests/physics/pressure_partition_test.cpp). The pressure force is not put into the gas.
 // Tested in tests/unit/coupling/interphase_forces_test.cpp (momentum balance, sampling, parts) and
-// tests/physics/{terminal_velocity,minimum_fluidization}_test.cpp (settling, force partition).
+// tests/physics/{terminal_velocity,minimum_fluidization,pressure_partition}_test.cpp (settling, force partition).
 #pragma once
 
 #include <fluidbed/core/constants.hpp>
@@ -30,7 +34,7 @@ struct GasAtCells {
   const ArrayX* voidage = nullptr;              // eps [-], in (0, 1]
   const ArrayX* density = nullptr;              // rho_g [kg m^-3]
   const Matrix3X* velocity = nullptr;           // interstitial u [m s^-1]
-  const Matrix3X* pressure_gradient = nullptr;  // grad p [Pa m^-1]
+  const Matrix3X* pressure_gradient = nullptr;  // grad p [Pa m^-1] the solid feels (GasSolver::pressure_gradient())
   real viscosity = 1.8e-5;                      // mu [Pa s]
   real cell_volume = 0.0;                       // V_cell [m^3]
 

@@ -1,8 +1,9 @@
 // The finite-volume residual of the gas solver (equations and the well-balanced form in
 // gas_solver.hpp): one sweep per active axis over lines of faces (x fastest, so every inner
 // loop is contiguous), reconstruction + numerical flux + viscous flux per face into a line
-// buffer, then flux differences, the p grad eps + gravity source and the cell pressure
-// gradient per cell. Boundary-face pressures and mass fluxes are kept for diagnostics.
+// buffer, then flux differences, the pressure force -eps_i (P_+ - P_-)/dx + gravity per cell
+// and the cell pressure gradient (P_+ - P_-)/dx the particles see. Boundary-face pressures and
+// mass fluxes are kept for diagnostics.
 // Checked by every test of tests/physics/gas_*_test.cpp; cost in bench/gas_step.cpp.
 #pragma once
 
@@ -59,12 +60,11 @@ class FaceSweep {
 
  private:
   struct FaceLine {
-    ArrayX mass, pressure, eps;
+    ArrayX mass, pressure;
     std::array<ArrayX, 3> momentum;
     void resize(Index n) {
       mass.setZero(n);
       pressure.setZero(n);
-      eps.setZero(n);
       for (auto& m : momentum) m.setZero(n);
     }
   };
@@ -92,7 +92,7 @@ class FaceSweep {
         }
     face_kernel<Axis>(k, flux_, recon_, viscosity_, left0, count, g.density.data(), g.voidage.data(),
                       g.velocity[0].data(), g.velocity[1].data(), g.velocity[2].data(), along[0], along[1], along[2],
-                      diagonal[0], diagonal[1], diagonal[2], out.mass.data(), out.pressure.data(), out.eps.data(),
+                      diagonal[0], diagonal[1], diagonal[2], out.mass.data(), out.pressure.data(),
                       out.momentum[0].data(), out.momentum[1].data(), out.momentum[2].data());
   }
 
@@ -106,7 +106,7 @@ class FaceSweep {
                           const real* __restrict u2, const real* __restrict ga0, const real* __restrict ga1,
                           const real* __restrict ga2, const real* __restrict gd0, const real* __restrict gd1,
                           const real* __restrict gd2, real* __restrict out_mass, real* __restrict out_pressure,
-                          real* __restrict out_eps, real* __restrict out_m0, real* __restrict out_m1,
+                          real* __restrict out_m0, real* __restrict out_m1,
                           real* __restrict out_m2) {
     const Index s = k.stride;
     for (Index f = 0; f < count; ++f) {
@@ -135,6 +135,8 @@ class FaceSweep {
         }
       }
       FaceFlux flux = flux_policy.template flux<Axis>(eps_face, left, right, k.a2, k.a);
+      // The pressure acts in the cell as -eps_i grad p (source_kernel), not through the flux.
+      flux.momentum[Axis] -= eps_face * flux.pressure;
       if constexpr (Viscosity::enabled) {
         const real normal[3] = {(vr[0] - vl[0]) * k.inv_dx, (vr[1] - vl[1]) * k.inv_dx, (vr[2] - vl[2]) * k.inv_dx};
         const real along[3] = {0.5 * (ga0[L] + ga0[R]), 0.5 * (ga1[L] + ga1[R]), 0.5 * (ga2[L] + ga2[R])};
@@ -143,7 +145,6 @@ class FaceSweep {
       }
       out_mass[f] = flux.mass;
       out_pressure[f] = flux.pressure;
-      out_eps[f] = eps_face;
       out_m0[f] = flux.momentum[0];
       out_m1[f] = flux.momentum[1];
       out_m2[f] = flux.momentum[2];
@@ -161,8 +162,8 @@ class FaceSweep {
                       hi.momentum[1].data() + hi_off, lo.momentum[2].data() + lo_off, hi.momentum[2].data() + hi_off,
                       lo.pressure.data() + lo_off, hi.pressure.data() + hi_off, r, r + C, r + 2 * C, r + 3 * C,
                       out.gradient->data() + 3 * c0 + Axis);
-    source_kernel(n, half_level_[Axis], a2_ * inv_dx_[Axis], g.density.data() + p0, lo.eps.data() + lo_off,
-                  hi.eps.data() + hi_off, r + (Axis + 1) * C);
+    source_kernel(n, half_level_[Axis], a2_ * inv_dx_[Axis], inv_dx_[Axis], g.density.data() + p0,
+                  g.voidage.data() + p0, lo.pressure.data() + lo_off, hi.pressure.data() + hi_off, r + (Axis + 1) * C);
   }
 
   // Flux differences and grad p of a line of n cells between its lower and upper faces.
@@ -181,11 +182,13 @@ class FaceSweep {
       gradient[3 * i] = (hi_p[i] - lo_p[i]) * inv;
     }
   }
-  // The well-balanced p grad eps + gravity source (gas_solver.hpp) of a line of cells.
-  static void source_kernel(Index n, real half_level, real a2_inv_dx, const real* __restrict rho,
-                            const real* __restrict lo_eps, const real* __restrict hi_eps, real* __restrict momentum) {
-    const real H = half_level, Hi = 1.0 / half_level;
-    for (Index i = 0; i < n; ++i) momentum[i] += a2_inv_dx * rho[i] * (hi_eps[i] * H - lo_eps[i] * Hi);
+  // The well-balanced pressure + gravity force (gas_solver.hpp) of a line of cells:
+  // eps_i [p_i (H - 1/H) - (P_+ - P_-)] / dx.
+  static void source_kernel(Index n, real half_level, real a2_inv_dx, real inv_dx, const real* __restrict rho,
+                            const real* __restrict eps, const real* __restrict lo_p, const real* __restrict hi_p,
+                            real* __restrict momentum) {
+    const real level_difference = half_level - 1.0 / half_level;
+    for (Index i = 0; i < n; ++i) momentum[i] += eps[i] * (a2_inv_dx * rho[i] * level_difference - (hi_p[i] - lo_p[i]) * inv_dx);
   }
 
   void store_boundary(const SweepOutput& out, Face face, Index q, const FaceLine& line, Index f) const {

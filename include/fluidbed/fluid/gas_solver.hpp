@@ -1,19 +1,27 @@
 // The compressible, isothermal, volume-averaged gas of model A (SPEC §3.1; the paper's eqs. 4-5
 // with eq. 5 corrected, SPEC §0 item 1), solved by finite volumes on a structured grid:
-//   d(eps rho)/dt   + div(eps rho u)              = 0
-//   d(eps rho u)/dt + div(eps rho u u + eps p I)  = p grad eps + eps rho g + div(eps tau) + f_ext
+//   d(eps rho)/dt   + div(eps rho u)     = 0
+//   d(eps rho u)/dt + div(eps rho u u)   = -eps grad p + eps rho g + div(eps tau) + f_ext
 //   p = a^2 rho (eos.hpp); f_ext = external_force_density() [N m^-3] (the coupling writes the drag
 //   reaction -S there; positive pushes the gas along +axis); g = Params::gravity.
 // Conserved block: one contiguous ArrayX of 4 C values, (eps rho) for the C interior cells
 // (Grid::linear order) followed by the x, y and z momentum blocks, so AdamsBashforth<3> advances
 // it in one call. eps is a per-cell field the caller may overwrite before each compute_rates();
 // rho = (eps rho)/eps, so gas mass is conserved exactly when eps changes.
-// Well-balanced discretisation: the flux carries eps_f p_f and the source of axis a in cell i is
-//   (eps_f+ p_i H_a - eps_f- p_i / H_a) / dx_a,   H_a = exp(g_a dx_a / (2 a^2)),
-// i.e. p grad eps plus gravity on the cell's hydrostatic profile p_i exp(g.(x - x_i)/a^2), with the
-// same face eps_f = (eps_L + eps_R)/2 in flux and source; density is reconstructed on the same
-// profile. A gas at rest with any eps(x) and gravity is then steady to round-off (SPEC §3.1 check).
-// The gravity term so acts with the mean face voidage of the cell (second-order equal to eps rho g).
+// Well-balanced discretisation: the pressure and gravity force of axis a in cell i is
+//   eps_i [ p_i (H_a - 1/H_a) - (P_+ - P_-) ] / dx_a,   H_a = exp(g_a dx_a / (2 a^2)),
+// with P_+- the face pressures of the numerical flux (flux.hpp, whose eps_f P term is taken back
+// out of the momentum flux) and p_i (H - 1/H)/dx gravity on the cell's hydrostatic profile
+// p_i exp(g.(x - x_i)/a^2); density is reconstructed on the same profile, so at rest the face
+// pressures are p_i H^+-1 and a gas at rest with any eps(x) and gravity is steady to round-off
+// (SPEC §3.1 check); a uniform p gives no force for any eps(x). The mass and advective fluxes
+// use the face voidage eps_f = (eps_L + eps_R)/2.
+// Pressure partition (model A): the particles in cell i feel -(1 - eps_i)(P_+ - P_-)/dx per unit
+// volume (pressure_gradient(), sampled by coupling/interphase_forces.hpp), so gas and particles
+// together feel -(P_+ - P_-)/dx, which telescopes to the boundary pressures: gas + particle
+// momentum is conserved to round-off, and each cell's pressure force is shared eps_i : 1 - eps_i
+// (tests/physics/pressure_partition_test.cpp). The earlier conservative form (flux eps_f P_f,
+// source p_i grad eps with face eps) did not telescope with any per-cell solid force.
 // On a collapsed axis (one cell) there is no flux and gravity acts as eps rho g_a.
 // Checks: tests/physics/gas_*_test.cpp and tests/unit/fluid/*_test.cpp; docs/gas-solver.md.
 #pragma once
@@ -33,6 +41,7 @@
 #include <fluidbed/fluid/time_step_limit.hpp>
 #include <fluidbed/fluid/viscous.hpp>
 #include <fluidbed/integrate/adams_bashforth.hpp>
+#include <fluidbed/integrate/history_checkpoint.hpp>
 
 #include <array>
 #include <cmath>
@@ -157,8 +166,8 @@ class GasSolver {
     for (int d = 0; d < 3; ++d) out.row(d) = (conserved_.segment((d + 1) * C, C) / conserved_.head(C)).matrix().transpose();
   }
   // grad p at cell centres [Pa m^-1] from the face pressures of the last compute_rates():
-  // (P_{i+1/2} - P_{i-1/2})/dx per active axis (0 on a collapsed one); the same face pressures
-  // the momentum flux uses, so -eps grad p of the gas and -V_p grad p of the particles match.
+  // (P_{i+1/2} - P_{i-1/2})/dx per active axis (0 on a collapsed one). The gas's pressure force
+  // is -eps_i times it, the particles' -(1 - eps_i) times it: together -grad p (see above).
   const Matrix3X& pressure_gradient() const { return gradient_; }
   // Gas mass in the domain [kg].
   real total_mass() const {
@@ -234,6 +243,43 @@ class GasSolver {
     history_.reset();
     aux_history_.reset();
   }
+  // Everything the next step reads, for a bit-identical restart (scene/scene_checkpoint.hpp,
+  // tests/physics/restart_test.cpp): conserved state, voidage, external force, boundary
+  // (LODI) states, both AB3 histories and the clock, which also sets the inlet ramp U(t).
+  // The last rates, pressure gradient and boundary face values come too, so diagnostics read
+  // after a load match. Load into a solver of the same grid, boundaries and Params.
+  template <class Writer>
+  void save_state(Writer& out) const {
+    out.write_value("gas.cells", static_cast<long long>(grid_.cell_count()));
+    state_blocks(*this, [&](const std::string& name, const auto& block) {
+      out.write("gas." + name, block.data(), static_cast<std::size_t>(block.size()));
+    });
+    integrate::save_history(out, "gas.history", history_);
+    integrate::save_history(out, "gas.aux_history", aux_history_);
+    const real clock[3] = {time_, max_speed_, min_density_};
+    out.write("gas.clock", clock, 3);
+    out.write_value("gas.step", step_);
+  }
+  template <class Reader>
+  void load_state(Reader& in) {
+    const long long cells = in.template read_value<long long>("gas.cells");
+    if (cells != grid_.cell_count())
+      throw InvalidParameter("checkpoint gas.cells", double(cells), "this solver's " + std::to_string(grid_.cell_count()));
+    state_blocks(*this, [&](const std::string& name, auto& block) {
+      in.read("gas." + name, block.data(), static_cast<std::size_t>(block.size()));
+    });
+    integrate::load_history(in, "gas.history", history_);
+    integrate::load_history(in, "gas.aux_history", aux_history_);
+    real clock[3];
+    in.read("gas.clock", clock, 3);
+    time_ = clock[0];
+    max_speed_ = clock[1];
+    min_density_ = clock[2];
+    step_ = in.template read_value<long long>("gas.step");
+    for (Index c = 0; c < voidage_.size(); ++c)
+      if (!(voidage_[c] > 0.0 && voidage_[c] <= 1.0)) throw InvalidParameter("checkpoint voidage of " + cell_name(c), voidage_[c], "(0, 1]");
+    check_state();
+  }
   real time() const { return time_; }
   long long step_count() const { return step_; }
   const Grid& grid() const { return grid_; }
@@ -242,6 +288,22 @@ class GasSolver {
   const Params& params() const { return params_; }
 
  private:
+  // The per-cell blocks of a checkpoint, in a fixed order (Self: GasSolver or const GasSolver).
+  template <class Self, class Visit>
+  static void state_blocks(Self& self, Visit&& visit) {
+    visit("conserved", self.conserved_);
+    visit("rates", self.rates_);
+    visit("voidage", self.voidage_);
+    visit("external_force", self.external_);
+    visit("pressure_gradient", self.gradient_);
+    visit("aux", self.aux_);
+    visit("aux_rate", self.aux_rate_);
+    for (std::size_t n = 0; n < self.boundary_pressure_.size(); ++n) {
+      visit("boundary_pressure." + std::to_string(n), self.boundary_pressure_[n]);
+      visit("boundary_mass_flux." + std::to_string(n), self.boundary_mass_flux_[n]);
+    }
+  }
+
   static const Params& validated(const Params& p) {
     p.validate();
     return p;

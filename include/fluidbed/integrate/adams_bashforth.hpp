@@ -2,7 +2,8 @@
 // (SPEC §6; the paper's eq. 13 is mis-indexed, the form here is the standard one):
 //   y_{n+1} = y_n + dt * sum_k b_k f_{n-k},   AB3: b = (23, -16, 5)/12,  f = dy/dt.
 // It knows nothing of particles or gas: positions, velocities and the gas's conserved
-// variables are all just blocks. Past rates live in a ring buffer rotated by index.
+// variables are all just blocks. Past rates live in a ring buffer rotated by index; the
+// current rate f_n is the caller's, so the ring holds Order - 1 rates.
 // Tested in tests/unit/integrate/adams_bashforth_test.cpp (order 3 with an exact start,
 // order 2 with the AB1->AB2 ramp, SPEC §6.2).
 #pragma once
@@ -10,7 +11,9 @@
 #include <fluidbed/core/error.hpp>
 #include <fluidbed/core/types.hpp>
 
+#include <algorithm>
 #include <array>
+#include <string>
 #include <vector>
 
 namespace fluidbed::integrate {
@@ -58,6 +61,9 @@ class AdamsBashforth {
 
  public:
   static constexpr int order = Order;
+  // Past rates kept: f_n is the caller's current rate, so only f_{n-1} ... f_{n-Order+1}
+  // are stored (Order - 1 slots of size() values; docs/performance.md, memory).
+  static constexpr int slots = Order - 1;
 
   explicit AdamsBashforth(Index size = 0) { resize(size); }
 
@@ -65,7 +71,7 @@ class AdamsBashforth {
   void resize(Index size) {
     require_non_negative("AdamsBashforth size", static_cast<double>(size));
     size_ = size;
-    history_.assign(static_cast<std::size_t>(size * Order), 0.0);
+    history_.assign(static_cast<std::size_t>(size * slots), 0.0);
     reset();
   }
   // Forgets the history: the next step is AB1, then AB2, ... up to Order.
@@ -82,15 +88,15 @@ class AdamsBashforth {
   // advance, e.g. from an analytic solution or a Runge–Kutta start (SPEC §6.2).
   void seed_history(const std::vector<const real*>& past_rates_newest_first, real dt) {
     reset();
-    if (static_cast<int>(past_rates_newest_first.size()) > Order - 1)
+    if (static_cast<int>(past_rates_newest_first.size()) > slots)
       throw InvalidParameter("AdamsBashforth seed_history count", static_cast<double>(past_rates_newest_first.size()),
                              "[0, Order-1]");
     require_positive("dt", dt);
     dt_ = dt;
     const int count = static_cast<int>(past_rates_newest_first.size());
-    // Slots are filled so that slot (head_ - k) mod Order holds f_{n-k}.
-    for (int k = count; k >= 1; --k) {
-      real* slot = slot_ptr((head_ - k + Order) % Order);
+    // Slot (head_ - k) mod slots holds f_{n-k}, k = 1 .. depth.
+    for (int k = 1; k <= count; ++k) {
+      real* slot = slot_ptr(past_slot(k));
       const real* src = past_rates_newest_first[static_cast<std::size_t>(k - 1)];
       for (Index i = 0; i < size_; ++i) slot[i] = src[i];
     }
@@ -99,31 +105,18 @@ class AdamsBashforth {
 
   // y <- y_{n+1} from y_n and the current rate f_n (which is stored for later steps).
   // dt must stay constant between resets: a variable-step AB needs other coefficients.
-  void advance(real* y, const real* rate, real dt) {
-    check_dt(dt);
-    real* newest = slot_ptr(head_);
-    for (Index i = 0; i < size_; ++i) newest[i] = rate[i];
-    const int used = depth_ + 1;  // methods of order `used` during the ramp
-    switch (used) {
-      case 1:
-        apply<1>(y, dt);
-        break;
-      case 2:
-        if constexpr (Order >= 2) apply<2>(y, dt);
-        break;
-      case 3:
-        if constexpr (Order >= 3) apply<3>(y, dt);
-        break;
-      default:
-        if constexpr (Order >= 4) apply<4>(y, dt);
-        break;
-    }
-    head_ = (head_ + 1) % Order;
-    if (depth_ < Order - 1) ++depth_;
-  }
+  void advance(real* y, const real* rate, real dt) { advance_impl<0>(y, rate, nullptr, dt); }
   void advance(Eigen::Ref<ArrayX> y, const Eigen::Ref<const ArrayX>& rate, real dt) {
     check_size(y.size(), rate.size());
     advance(y.data(), rate.data(), dt);
+  }
+  // The same with the rate f_n[i] = rate[i] * scale[i / Components] formed on the fly (e.g.
+  // acceleration = force * inverse mass per particle), so the caller keeps no rate array.
+  // Bit-identical to advance() on the precomputed product.
+  template <int Components>
+  void advance_scaled(real* y, const real* rate, const real* scale, real dt) {
+    static_assert(Components >= 1, "advance_scaled: Components >= 1");
+    advance_impl<Components>(y, rate, scale, dt);
   }
 
   // Reorders the stored rates when the entities they belong to are reordered: entity e of
@@ -132,8 +125,9 @@ class AdamsBashforth {
     if (static_cast<Index>(new_to_old.size()) * components != size_)
       throw InvalidParameter("AdamsBashforth permute size", static_cast<double>(new_to_old.size()),
                              "block size / components");
+    if (slots == 0 || depth_ == 0) return;
     std::vector<real> scratch(static_cast<std::size_t>(size_));
-    for (int s = 0; s < Order; ++s) {
+    for (int s = 0; s < slots; ++s) {
       real* slot = slot_ptr(s);
       for (std::size_t e = 0; e < new_to_old.size(); ++e)
         for (int c = 0; c < components; ++c)
@@ -141,8 +135,8 @@ class AdamsBashforth {
       std::copy(scratch.begin(), scratch.end(), slot);
     }
   }
-
-  // The raw ring buffer, for checkpoints: Order slots of size() values, plus head and depth.
+  // The raw ring buffer, for checkpoints: Order - 1 slots of size() values (f_{n-k} in slot
+  // (head - k) mod (Order - 1)), plus head, depth and dt.
   const std::vector<real>& raw_history() const { return history_; }
   int raw_head() const { return head_; }
   real raw_dt() const { return dt_; }
@@ -150,6 +144,10 @@ class AdamsBashforth {
     if (history.size() != history_.size())
       throw InvalidParameter("AdamsBashforth restore size", static_cast<double>(history.size()),
                              std::to_string(history_.size()));
+    if (head < 0 || head >= std::max(1, slots))
+      throw InvalidParameter("AdamsBashforth restore head", head, "[0, " + std::to_string(std::max(0, slots - 1)) + "]");
+    if (depth < 0 || depth > slots)
+      throw InvalidParameter("AdamsBashforth restore depth", depth, "[0, " + std::to_string(slots) + "]");
     history_ = history;
     head_ = head;
     depth_ = depth;
@@ -157,18 +155,58 @@ class AdamsBashforth {
   }
 
  private:
-  real* slot_ptr(int slot) { return history_.data() + static_cast<std::size_t>(slot) * size_; }
-
-  template <int Used>
-  void apply(real* y, real dt) {
-    constexpr auto b = AdamsBashforthCoefficients<Used>::b;
-    std::array<const real*, Used> f;
-    for (int k = 0; k < Used; ++k) f[k] = slot_ptr((head_ - k + Order) % Order);
-    for (Index i = 0; i < size_; ++i) {
-      real increment = 0.0;
-      for (int k = 0; k < Used; ++k) increment += b[k] * f[k][i];
-      y[i] += dt * increment;
+  // Components == 0: the rate as given; else rate[i] * scale[i / Components].
+  template <int Components>
+  void advance_impl(real* y, const real* rate, const real* scale, real dt) {
+    check_dt(dt);
+    const int used = depth_ + 1;  // methods of order `used` during the ramp
+    switch (used) {
+      case 1:
+        apply<1, Components>(y, rate, scale, dt);
+        break;
+      case 2:
+        if constexpr (Order >= 2) apply<2, Components>(y, rate, scale, dt);
+        break;
+      case 3:
+        if constexpr (Order >= 3) apply<3, Components>(y, rate, scale, dt);
+        break;
+      default:
+        if constexpr (Order >= 4) apply<4, Components>(y, rate, scale, dt);
+        break;
     }
+    if constexpr (slots > 0) {
+      head_ = (head_ + 1) % slots;
+      if (depth_ < slots) ++depth_;
+    }
+  }
+
+  real* slot_ptr(int slot) { return history_.data() + static_cast<std::size_t>(slot) * size_; }
+  // Slot of f_{n-k}, 1 <= k <= slots.
+  int past_slot(int k) const { return slots > 0 ? (head_ - k + 4 * slots) % std::max(1, slots) : 0; }
+
+  // One pass: y += dt sum_k b_k f_{n-k}, then f_n overwrites the oldest slot (slot head_,
+  // read first when Used - 1 == slots). The sum keeps the order 0 + b_0 f_n + b_1 f_{n-1} + ...
+  template <int Used, int Components>
+  void apply(real* __restrict y, const real* __restrict rate, const real* __restrict scale, real dt) {
+    constexpr auto b = AdamsBashforthCoefficients<Used>::b;
+    std::array<const real*, Used> f{};
+    for (int k = 1; k < Used; ++k) f[k] = slot_ptr(past_slot(k));
+    real* store = slots > 0 ? slot_ptr(head_) : nullptr;  // may be f[slots]: read, then written
+    auto one = [&](Index i, real r) {
+      real increment = 0.0;
+      increment += b[0] * r;
+      for (int k = 1; k < Used; ++k) increment += b[k] * f[k][i];
+      if constexpr (slots > 0) store[i] = r;
+      y[i] += dt * increment;
+    };
+    if constexpr (Components == 0) {
+      for (Index i = 0; i < size_; ++i) one(i, rate[i]);
+    } else {
+      const Index entities = size_ / Components;
+      for (Index e = 0; e < entities; ++e)
+        for (int c = 0; c < Components; ++c) one(Components * e + c, rate[Components * e + c] * scale[e]);
+    }
+    (void)scale;
   }
   void check_dt(real dt) {
     require_positive("dt", dt);

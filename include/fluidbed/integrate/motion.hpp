@@ -5,10 +5,16 @@
 //                        AB3 to the state (x, v) this way); forces at x_n, v_n.
 //   VelocityVerletMotion: kick–drift–kick; forces at x_{n+1} with v_{n+1/2}.
 //   ExplicitEulerMotion:  x_{n+1} = x_n + dt v_n, v_{n+1} = v_n + dt a_n (first order, reference).
+// `rates_from_forces`: the motion can take F and 1/m instead of a (after_forces_scaled), so
+// the engine stores no acceleration arrays for it.
 // Tested in tests/unit/integrate/motion_test.cpp (harmonic oscillator orders).
 #pragma once
 
 #include <fluidbed/integrate/adams_bashforth.hpp>
+#include <fluidbed/integrate/history_checkpoint.hpp>
+
+#include <string>
+#include <vector>
 
 namespace fluidbed::integrate {
 
@@ -18,6 +24,9 @@ class MultistepMotion {
   static constexpr const char* name = Order == 3 ? "AB3" : (Order == 2 ? "AB2" : (Order == 1 ? "AB1" : "AB4"));
   static constexpr int order = Order;
   static constexpr bool forces_after_drift = false;  // forces are evaluated at (x_n, v_n)
+  // after_forces_scaled() forms a = F / m inside the velocity update: the caller keeps no
+  // acceleration arrays (bit-identical to after_forces() on a = force * inverse_mass).
+  static constexpr bool rates_from_forces = true;
 
   // `values` = 3N translational values; `spin_values` = 3N when rotation is integrated, else 0.
   void resize(Index values, Index spin_values = 0) {
@@ -35,6 +44,14 @@ class MultistepMotion {
     position_.advance(x, v, dt);  // uses v_n: must come before the velocity update
     velocity_.advance(v, a, dt);
   }
+  // The same with a = force * inverse_mass per particle (3 values per particle).
+  void after_forces_scaled(real* x, real* v, const real* force, const real* inverse_mass, Index, real dt) {
+    position_.advance(x, v, dt);
+    velocity_.template advance_scaled<3>(v, force, inverse_mass, dt);
+  }
+  void spin_after_forces_scaled(real* w, const real* torque, const real* inverse_inertia, Index, real dt) {
+    spin_.template advance_scaled<3>(w, torque, inverse_inertia, dt);
+  }
   // First-order block (angular velocity from angular acceleration), same scheme.
   void spin_before_forces(real*, const real*, Index, real) {}
   void spin_after_forces(real* w, const real* alpha, Index, real dt) { spin_.advance(w, alpha, dt); }
@@ -49,6 +66,19 @@ class MultistepMotion {
   AdamsBashforth<Order>& velocity_history() { return velocity_; }
   const AdamsBashforth<Order>& position_history() const { return position_; }
   const AdamsBashforth<Order>& velocity_history() const { return velocity_; }
+  // The derivative histories, for bit-identical restarts (scene/scene_checkpoint.hpp).
+  template <class Writer>
+  void save_state(Writer& out, const std::string& prefix) const {
+    save_history(out, prefix + ".position", position_);
+    save_history(out, prefix + ".velocity", velocity_);
+    save_history(out, prefix + ".spin", spin_);
+  }
+  template <class Reader>
+  void load_state(Reader& in, const std::string& prefix) {
+    load_history(in, prefix + ".position", position_);
+    load_history(in, prefix + ".velocity", velocity_);
+    load_history(in, prefix + ".spin", spin_);
+  }
 
  private:
   AdamsBashforth<Order> position_;
@@ -65,6 +95,7 @@ class VelocityVerletMotion {
   static constexpr const char* name = "velocity-Verlet";
   static constexpr int order = 2;
   static constexpr bool forces_after_drift = true;  // needs a_0 before the first step
+  static constexpr bool rates_from_forces = false;   // the caller keeps a between steps
   void resize(Index, Index = 0) {}
   void reset() {}
   void before_forces(real* x, real* v, const real* a, Index n, real dt) {
@@ -84,6 +115,10 @@ class VelocityVerletMotion {
   }
   void spin_after_forces(real* w, const real* alpha, Index n, real dt) { spin_before_forces(w, alpha, n, dt); }
   void permute(const std::vector<Index>&, int) {}
+  template <class Writer>
+  void save_state(Writer&, const std::string&) const {}  // no state of its own
+  template <class Reader>
+  void load_state(Reader&, const std::string&) {}
 };
 
 class ExplicitEulerMotion {
@@ -91,6 +126,7 @@ class ExplicitEulerMotion {
   static constexpr const char* name = "explicit-Euler";
   static constexpr int order = 1;
   static constexpr bool forces_after_drift = false;
+  static constexpr bool rates_from_forces = false;
   void resize(Index, Index = 0) {}
   void reset() {}
   void before_forces(real*, real*, const real*, Index, real) {}
@@ -105,6 +141,10 @@ class ExplicitEulerMotion {
     for (Index i = 0; i < n; ++i) w[i] += dt * alpha[i];
   }
   void permute(const std::vector<Index>&, int) {}
+  template <class Writer>
+  void save_state(Writer&, const std::string&) const {}  // no state of its own
+  template <class Reader>
+  void load_state(Reader&, const std::string&) {}
 };
 
 }  // namespace fluidbed::integrate

@@ -17,7 +17,9 @@
 #include <fluidbed/scene/dem_engine.hpp>
 #include <fluidbed/scene/settle.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace fluidbed::scene {
 
@@ -36,12 +38,15 @@ struct BedBuildParams {
   real gravity_factor = 30.0;
   real restitution = 0.3;
   real damping_time = 3e-3;                    // [s] background drag time scale (0: none)
-  SettleParams fast{0.05, 0.004, 2e-2, 500};   // the accelerated collapse
+  real unload_time = 2e-3;                     // [s] gravity ramped from gravity_factor x g to g over this
+  SettleParams fast{0.1, 0.004, 2e-2, 500};    // the accelerated collapse (a case-1-tall lattice needs ~60 ms)
   SettleParams relax{0.01, 0.001, 2e-3, 500};  // normal gravity, low restitution
+  int threads = 1;                             // OpenMP chunks of the DEM force loops (0: all)
 
   void validate() const {
     domain.validate();
-    require_non_negative("fill_height", fill_height);
+    require_in_range("fill_height", fill_height, 0.0, domain.upper[1] - domain.lower[1]);
+    for (int a = 0; a < 3; ++a) require_finite(std::string("gravity.") + "xyz"[a], gravity[a]);
     require_positive("particle count", static_cast<double>(count));
     require_positive("mean_diameter", mean_diameter);
     require_in_range("diameter_half_width", diameter_half_width, 0.0, mean_diameter, false, true);
@@ -51,6 +56,8 @@ struct BedBuildParams {
     require_in_range("gravity_factor", gravity_factor, 1.0, 1000.0);
     require_in_range("settle restitution", restitution, 0.0, 1.0, true, false);
     require_non_negative("settle damping_time", damping_time);
+    require_non_negative("settle unload_time", unload_time);
+    require_in_range("threads", threads, 0, 4096);
     fast.validate();
     relax.validate();
   }
@@ -58,21 +65,27 @@ struct BedBuildParams {
 
 struct BedBuildReport {
   SettleResult fast, relax;
+  long long unload_steps = 0;
   long long steps = 0;
 };
 
-// A DEM engine whose step adds the background drag -m v / damping_time (settle stages only).
+// A DEM engine whose step adds the background drag -m v / damping_time and an extra body force
+// m g_extra(t) (the settle stages' temporary extra gravity). Settle stages only.
 template <class Engine>
 struct DampedSettleStep {
   Engine& engine;
   real damping_time;
+  Vec3 extra_gravity = Vec3::Zero();   // [m s^-2] at ramp start
+  real ramp_start = 0.0, ramp_duration = 0.0;  // [s]; duration 0: extra_gravity held constant
   void step() {
     engine.begin_step();
     engine.compute_contact_forces();
-    if (damping_time > 0.0) {
-      auto& p = engine.particles();
-      for (Index i = 0; i < p.size(); ++i) p.force.col(i) -= (p.mass(i) / damping_time) * p.velocity.col(i);
-    }
+    real scale = 1.0;
+    if (ramp_duration > 0.0) scale = std::max(real(0), 1.0 - (engine.time() - ramp_start) / ramp_duration);
+    const Vec3 g = scale * extra_gravity;
+    auto& p = engine.particles();
+    const real rate = damping_time > 0.0 ? 1.0 / damping_time : 0.0;
+    for (Index i = 0; i < p.size(); ++i) p.force.col(i) += p.mass(i) * (g - rate * p.velocity.col(i));
     engine.finish_step();
   }
   real time() const { return engine.time(); }
@@ -107,17 +120,25 @@ particles::ParticleStore build_settled_bed(const BedBuildParams& p, io::Progress
   table.add(lossy);
   typename Engine::Params params;
   params.dt = p.dt;
-  params.gravity = p.gravity * p.gravity_factor;
-  {
-    Engine engine(store, table, p.domain, params);
-    DampedSettleStep<Engine> damped{engine, p.damping_time};
-    out.fast = settle(damped, p.fast, progress, "settle (x" + std::to_string(p.gravity_factor) + " g)");
-    out.steps += out.fast.steps;
-    store = engine.particles();
-  }
   params.gravity = p.gravity;
+  params.threads = p.threads;
+  // One engine throughout (contact history and integrator history carry over); the extra
+  // (gravity_factor - 1) g is a body force, held while collapsing, then ramped to zero over
+  // unload_time: dropping it at once releases the elastic energy of the x30 overlaps and the
+  // bed rings for many milliseconds.
   Engine engine(store, table, p.domain, params);
-  DampedSettleStep<Engine> damped{engine, p.damping_time};
+  DampedSettleStep<Engine> damped{engine, p.damping_time, (p.gravity_factor - 1.0) * p.gravity};
+  out.fast = settle(damped, p.fast, progress, "settle (x" + std::to_string(p.gravity_factor) + " g)");
+  out.steps += out.fast.steps;
+  damped.ramp_start = engine.time();
+  damped.ramp_duration = p.unload_time;
+  if (p.unload_time > 0.0)
+    while (engine.time() - damped.ramp_start < p.unload_time) {
+      damped.step();
+      ++out.unload_steps;
+    }
+  out.steps += out.unload_steps;
+  damped.extra_gravity.setZero();
   out.relax = settle(damped, p.relax, progress, "settle (1 g)");
   out.steps += out.relax.steps;
   store = engine.particles();

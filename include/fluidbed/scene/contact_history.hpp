@@ -64,6 +64,12 @@ class HistorySnapshot {
     std::fill_n(out, HistorySize, 0.0);
   }
   Index size() const { return static_cast<Index>(partner_.size()); }
+  // Frees the snapshot once restored (the engine keeps none between rebuilds).
+  void clear() {
+    std::vector<Index>().swap(row_start_);
+    std::vector<Index>().swap(partner_);
+    std::vector<real>().swap(values_);
+  }
 
  private:
   static bool active(const std::vector<real>& history, Index k) {

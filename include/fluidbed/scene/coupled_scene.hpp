@@ -2,27 +2,50 @@
 // the same dt and the same AB3 integrator, joined by a voidage scheme and a drag law. One step:
 //   1. particles: integrator pre-force phase, list rebuild, forces := m g       (DemEngine)
 //   2. transfer weights from the particles at t_n (every `voidage_every` steps); eps_n -> gas
-//   3. gas rates at t_n with no particle force: this gives grad p at t_n
-//   4. contact forces, then drag + pressure-gradient forces on the particles and the equal and
-//      opposite drag reaction on the cells, through the same weights (momentum conserved)
+//   3. gas rates at t_n with no particle force: this gives the face-pressure gradient G at t_n;
+//      the gas's pressure force in cell c is -eps_c G_c (fluid/gas_solver.hpp)
+//   4. contact forces, then drag + pressure forces (-V_p sum_c w G_c: each cell's solid share
+//      -(1 - eps_c) G_c V_cell spread by volume) on the particles and the equal and opposite drag
+//      reaction on the cells, through the same weights: gas + particle momentum is conserved to
+//      round-off (tests/physics/pressure_partition_test.cpp)
 //   5. gas: rates again with the reaction, AB3 advance in `gas_substeps` equal sub-steps (the
 //      gas's own CFL limit may be below the particles' dt; the reaction is held over them);
 //      particles: AB3 advance  (t_{n+1})
 // Step 3 costs one extra gas-rate evaluation; the gas has ~10^3 cells against ~10^5 particles.
 // The recipe adds to a DEM recipe: `gas_solver`, `drag_law`, `voidage_scheme`.
-// Tested in tests/physics/coupled_*_test.cpp.
+// set_timer() turns on a CPU-time breakdown of the step (bench/coupled_step.cpp).
+// Tested in tests/physics/{pressure_partition,fluidization_curve,sound_wave_pipeline}_test.cpp.
 #pragma once
 
 #include <fluidbed/coupling/interphase_forces.hpp>
 #include <fluidbed/fluid/gas_solver.hpp>
+#include <fluidbed/scene/coupled_guards.hpp>
 #include <fluidbed/scene/dem_engine.hpp>
 #include <fluidbed/voidage/transfer_weights.hpp>
 #include <fluidbed/voidage/voidage_field.hpp>
 
 #include <cmath>
+#include <ctime>
 #include <string>
 
 namespace fluidbed::scene {
+
+// Process CPU time [s] spent in each part of CoupledScene::step() (std::clock: all threads).
+struct CoupledStepTimes {
+  double begin = 0.0;              // integrator pre-force phase, forces := m g (no list rebuild)
+  double begin_rebuild = 0.0;      // the same on steps that rebuilt the neighbour list
+  double voidage = 0.0;            // transfer weights + eps (steps that update them)
+  double gas_rates = 0.0;          // gas rates at t_n (pressure gradient for the particles)
+  double contacts = 0.0;           // particle-particle and wall contacts
+  double interphase_forces = 0.0;  // drag + pressure forces, drag reaction
+  double gas_advance = 0.0;        // the gas sub-steps (rates + AB3 each)
+  double finish = 0.0;             // particle accelerations, AB3, wrap, checks
+  long long steps = 0;
+  double total() const {
+    return begin + begin_rebuild + voidage + gas_rates + contacts + interphase_forces + gas_advance + finish;
+  }
+  static double now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+};
 
 template <class Recipe>
 class CoupledScene {
@@ -43,6 +66,8 @@ class CoupledScene {
     real gas_speed_margin = 1.6;         // sub-steps sized for |u| + a up to this x the state's at
                                          // the first step (a lift or a burst accelerates the gas)
     voidage::VoidageFieldParams voidage{};  // floor of eps (over-packing is counted)
+    DragDtGuard drag_dt_guard{};         // first step: dt against the explicit drag relaxation limit
+    CoupledRunGuard run_guard{};         // every few steps: NaN, gas density, eps bounds, speeds
     void validate() const {
       dem.validate();
       gas.validate();
@@ -52,6 +77,8 @@ class CoupledScene {
       require_in_range("gas_cfl_fraction", gas_cfl_fraction, 0.0, 1.0, true, false);
       require_in_range("gas_speed_margin", gas_speed_margin, 1.0, 100.0);
       voidage.validate();
+      drag_dt_guard.validate();
+      run_guard.validate();
     }
   };
 
@@ -70,30 +97,54 @@ class CoupledScene {
 
   void step() {
     const real dt = params_.dem.dt;
+    StepClock clock(timer_);
+    const Index rebuilds_before = dem_.list_rebuilds();
     dem_.begin_step();
+    clock.lap(dem_.list_rebuilds() != rebuilds_before ? &CoupledStepTimes::begin_rebuild : &CoupledStepTimes::begin);
     if (dem_.step_count() % params_.voidage_every == 0 || weights_.particle_count() != dem_.particles().size() ||
         dem_.list_rebuilds() != rebuilds_at_weights_)
       update_voidage();
+    clock.lap(&CoupledStepTimes::voidage);
     gas_.external_force_density().setZero();
     gas_.compute_rates();
+    const Matrix3X& pressure_gradient = particle_pressure_gradient();
+    clock.lap(&CoupledStepTimes::gas_rates);
     dem_.compute_contact_forces();
+    clock.lap(&CoupledStepTimes::contacts);
     gas_.fill_density(density_);
     gas_.fill_velocity(velocity_);
     coupling::GasAtCells at_cells;
     at_cells.voidage = &gas_.voidage();
     at_cells.density = &density_;
     at_cells.velocity = &velocity_;
-    at_cells.pressure_gradient = &gas_.pressure_gradient();
+    at_cells.pressure_gradient = &pressure_gradient;
     at_cells.viscosity = params_.viscosity;
     at_cells.cell_volume = gas_.grid().cell_volume();
     cell_force_.setZero();
     auto& p = dem_.particles();
     forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_);
     gas_.external_force_density() = cell_force_;
-    if (substeps_ == 0) choose_substeps();
+    clock.lap(&CoupledStepTimes::interphase_forces);
+    if (substeps_ == 0) {  // first step: the caller has set the gas state by now
+      choose_substeps();
+      check_coupled_dt(*this, params_.drag_dt_guard);
+    }
     const real gas_dt = dt / real(substeps_);
     for (int k = 0; k < substeps_; ++k) gas_.step(gas_dt);
+    clock.lap(&CoupledStepTimes::gas_advance);
     dem_.finish_step();
+    guard_coupled_step(*this, params_.run_guard);
+    clock.lap(&CoupledStepTimes::finish);
+    if (timer_) ++timer_->steps;
+  }
+
+  // Optional CPU-time breakdown of step() (bench/coupled_step.cpp); null (the default) costs one
+  // pointer test per part. The caller owns the struct and zeroes it when it likes.
+  void set_timer(CoupledStepTimes* timer) { timer_ = timer; }
+  // The pressure gradient the particles saw in the last step [Pa m^-1]: the gas's, scaled by
+  // (1 - eps_gas)/phi_particles in cells raised to the voidage floor.
+  const Matrix3X& particle_pressure_gradient_field() const {
+    return report_.cells_below_floor == 0 ? gas_.pressure_gradient() : floored_gradient_;
   }
 
   int gas_substeps() const { return substeps_; }
@@ -107,6 +158,62 @@ class CoupledScene {
     report_ = voidage::voidage_field(gas_.grid(), weights_, volume_, eps_, params_.voidage);
     gas_.set_voidage(eps_);
     rebuilds_at_weights_ = dem_.list_rebuilds();
+  }
+
+  // Everything the next step reads, for a bit-identical restart (scene/scene_checkpoint.hpp,
+  // tests/physics/restart_test.cpp): the DEM engine's and the gas solver's states, the gas
+  // sub-step count fixed at the first step, the transfer weights and voidage of the last
+  // update (held between updates when voidage_every > 1) with the rebuild they belong to.
+  // Call between steps; load into a scene built with the same recipe, grid, boundaries and Params.
+  template <class Writer>
+  void save_state(Writer& out) const {
+    dem_.save_state(out);
+    gas_.save_state(out);
+    out.write_value("coupled.substeps", substeps_);
+    out.write_value("coupled.rebuilds_at_weights", static_cast<long long>(rebuilds_at_weights_));
+    out.write("coupled.weights.offsets", weights_.offsets);
+    out.write("coupled.weights.cells", weights_.cells);
+    out.write("coupled.weights.weights", weights_.weights);
+    out.write("coupled.voidage", eps_.data(), static_cast<std::size_t>(eps_.size()));
+    out.write("coupled.particle_volume", volume_.data(), static_cast<std::size_t>(volume_.size()));
+    out.write("coupled.cell_force", cell_force_.data(), static_cast<std::size_t>(cell_force_.size()));
+    const real report[3] = {report_.min_voidage, report_.floor, report_.solids_volume};
+    const Index counts[2] = {report_.min_cell, report_.cells_below_floor};
+    out.write("coupled.voidage_report", report, 3);
+    out.write("coupled.voidage_report_counts", counts, 2);
+  }
+  template <class Reader>
+  void load_state(Reader& in) {
+    dem_.load_state(in);
+    gas_.load_state(in);
+    substeps_ = in.template read_value<int>("coupled.substeps");
+    require_in_range("checkpoint coupled.substeps", substeps_, 0, 1000);
+    rebuilds_at_weights_ = static_cast<Index>(in.template read_value<long long>("coupled.rebuilds_at_weights"));
+    in.read("coupled.weights.offsets", weights_.offsets);
+    in.read("coupled.weights.cells", weights_.cells);
+    in.read("coupled.weights.weights", weights_.weights);
+    const Index cells = gas_.grid().cell_count();
+    const std::size_t entries = weights_.offsets.empty() ? 0 : static_cast<std::size_t>(weights_.offsets.back());
+    if (weights_.offsets.empty() || weights_.offsets[0] != 0 || weights_.cells.size() != entries ||
+        weights_.weights.size() != entries)
+      throw InvalidParameter("checkpoint coupled.weights size", double(weights_.cells.size()), "the CSR offsets' last entry");
+    for (std::size_t p = 1; p < weights_.offsets.size(); ++p)
+      if (weights_.offsets[p] < weights_.offsets[p - 1])
+        throw InvalidParameter("checkpoint coupled.weights.offsets", double(weights_.offsets[p]), "non-decreasing");
+    for (Index c : weights_.cells)
+      if (c < 0 || c >= cells) throw InvalidParameter("checkpoint coupled.weights cell", double(c), "[0, " + std::to_string(cells - 1) + "]");
+    in.read("coupled.voidage", eps_.data(), static_cast<std::size_t>(eps_.size()));
+    in.read("coupled.particle_volume", volume_.data(), static_cast<std::size_t>(volume_.size()));
+    in.read("coupled.cell_force", cell_force_.data(), static_cast<std::size_t>(cell_force_.size()));
+    real report[3];
+    Index counts[2];
+    in.read("coupled.voidage_report", report, 3);
+    in.read("coupled.voidage_report_counts", counts, 2);
+    report_.min_voidage = report[0];
+    report_.floor = report[1];
+    report_.solids_volume = report[2];
+    report_.min_cell = counts[0];
+    report_.cells_below_floor = counts[1];
   }
 
   Dem& dem() { return dem_; }
@@ -145,6 +252,37 @@ class CoupledScene {
     }
   }
 
+  // In a cell raised to the voidage floor the gas leaves the solid 1 - floor of the cell's
+  // pressure force, less than the particles' own volume fraction: the gradient is scaled by
+  // their ratio there, so the particles receive exactly what the gas's -eps grad p leaves.
+  const Matrix3X& particle_pressure_gradient() {
+    if (report_.cells_below_floor == 0) return gas_.pressure_gradient();
+    floored_gradient_ = gas_.pressure_gradient();
+    const Index cells = gas_.grid().cell_count();
+    ArrayX solids = ArrayX::Zero(cells);
+    for (Index i = 0; i < weights_.particle_count(); ++i)
+      for (Index k = weights_.begin(i); k < weights_.end(i); ++k) solids(weights_.cell(k)) += volume_(i) * weights_.weight(k);
+    const real inv_cell_volume = 1.0 / gas_.grid().cell_volume();
+    for (Index c = 0; c < cells; ++c) {
+      const real particle_solids = solids(c) * inv_cell_volume;
+      if (particle_solids > 1.0 - gas_.voidage()(c)) floored_gradient_.col(c) *= (1.0 - gas_.voidage()(c)) / particle_solids;
+    }
+    return floored_gradient_;
+  }
+
+  // Laps of the optional timer (no clock is read when it is null).
+  struct StepClock {
+    CoupledStepTimes* times;
+    double last = 0.0;
+    explicit StepClock(CoupledStepTimes* t) : times(t), last(t ? CoupledStepTimes::now() : 0.0) {}
+    void lap(double CoupledStepTimes::*part) {
+      if (!times) return;
+      const double t = CoupledStepTimes::now();
+      times->*part += t - last;
+      last = t;
+    }
+  };
+
   Params params_;
   Dem dem_;
   Gas gas_;
@@ -153,7 +291,8 @@ class CoupledScene {
   voidage::TransferWeights weights_;
   voidage::VoidageReport report_;
   ArrayX volume_, eps_, density_;
-  Matrix3X velocity_, cell_force_;
+  Matrix3X velocity_, cell_force_, floored_gradient_;
+  CoupledStepTimes* timer_ = nullptr;
   Index rebuilds_at_weights_ = -1;
   int substeps_ = 0;
 };

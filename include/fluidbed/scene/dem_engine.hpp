@@ -16,6 +16,11 @@
 // particles keep that window near the chunk); the buffers are then added per particle in
 // chunk order. No atomics, and the sums are bit-identical run to run for a fixed `threads`
 // (one chunk: the serial order exactly). Measured in docs/performance.md.
+//
+// Pair kernels (Params::pair_kernel, same sums in the same order): single_pass evaluates
+// contact by contact over the candidate list; blocked tests a block of candidates, evaluates
+// the block's contacts in one loop the compiler vectorises (ContactModel::evaluate_lane on
+// plain reals) and then adds the forces. Tested in tests/unit/scene/dem_pair_kernel_test.cpp.
 #pragma once
 
 #include <fluidbed/contact/wall.hpp>
@@ -32,13 +37,45 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+// The per-contact body of the pair kernel must be inlined into its loop to be vectorised.
+#if defined(__GNUC__) || defined(__clang__)
+#define FLUIDBED_DEM_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define FLUIDBED_DEM_INLINE_LAMBDA
+#endif
+// sqrt that need not set errno is what lets GCC vectorise the pair kernel (and drop a branch
+// per sqrt); the kernel's arguments are never negative, so no errno is lost.
+#if defined(__GNUC__) && !defined(__clang__)
+#define FLUIDBED_DEM_KERNEL_OPTIONS __attribute__((optimize("no-math-errno")))
+#else
+#define FLUIDBED_DEM_KERNEL_OPTIONS
+#endif
+
 namespace fluidbed::scene {
+
+// The pair-force kernel of DemEngine (docs/performance.md). Both give the same sums in the same
+// order; they differ only in speed (and by FMA round-off where the blocked one is vectorised).
+//   single_pass: one loop over the candidates, contact by contact;
+//   blocked:     contact test, then the contact law vectorised across contacts, then the sums;
+//                it vectorises only where sqrt need not set errno (-fno-math-errno);
+//   automatic:   blocked when compiled with -fno-math-errno (__NO_MATH_ERRNO__), else single_pass.
+enum class PairKernel { automatic, single_pass, blocked };
+
+namespace detail {
+// Motion::rates_from_forces, false for a motion that does not declare it.
+template <class Motion, class = void>
+struct RatesFromForces : std::false_type {};
+template <class Motion>
+struct RatesFromForces<Motion, std::void_t<decltype(Motion::rates_from_forces)>>
+    : std::bool_constant<Motion::rates_from_forces> {};
+}  // namespace detail
 
 template <class Recipe>
 class DemEngine {
@@ -51,6 +88,13 @@ class DemEngine {
   static constexpr bool has_history = history_size > 0;
   static constexpr bool integrates_rotation = ContactModel::needs_rotation;
   static constexpr bool has_walls = Recipe::walls;
+#if defined(__NO_MATH_ERRNO__)
+  static constexpr PairKernel automatic_kernel = PairKernel::blocked;
+#else
+  static constexpr PairKernel automatic_kernel = PairKernel::single_pass;
+#endif
+  // The motion forms a = F/m itself: no acceleration arrays are kept (docs/performance.md).
+  static constexpr bool rates_from_forces = detail::RatesFromForces<Motion>::value;
 
   struct Params {
     real dt = 3.25e-7;                       // time step [s]
@@ -61,6 +105,7 @@ class DemEngine {
     real max_speed = 50.0;                   // a particle faster than this aborts the run [m s^-1]
     DtGuard dt_guard{};                      // set-up check of dt against contact time scales
     int threads = 1;                         // OpenMP chunks of the force loops (0: omp_get_max_threads())
+    PairKernel pair_kernel = PairKernel::automatic;  // pair-force loop (same results; speed)
 
     void validate() const {
       require_positive("dt", dt);
@@ -70,6 +115,8 @@ class DemEngine {
       require_non_negative("check_every_steps", check_every_steps);
       require_positive("max_speed", max_speed);
       require_non_negative("threads", threads);
+      // Checked even when disabled: a NaN left in a switched-off guard is still bad input.
+      dt_guard.validate();
     }
   };
 
@@ -83,6 +130,7 @@ class DemEngine {
     const real smallest = store_.size() > 0 ? store_.radius.minCoeff() : 0.0;
     if (params_.skin == 0.0) params_.skin = 0.4 * smallest;
     threads_ = resolve_threads(params_.threads);
+    blocked_ = (params_.pair_kernel == PairKernel::automatic ? automatic_kernel : params_.pair_kernel) == PairKernel::blocked;
     typename BroadPhase::Params search_params{};
     search_params.skin = params_.skin;
     search_params.max_threads = threads_;
@@ -92,8 +140,10 @@ class DemEngine {
     if constexpr (has_walls) walls_ = domain_walls(domain_);
     const Index n3 = 3 * store_.size();
     motion_.resize(n3, integrates_rotation ? n3 : 0);
-    acceleration_.setZero(3, store_.size());
-    if constexpr (integrates_rotation) angular_acceleration_.setZero(3, store_.size());
+    if constexpr (!rates_from_forces) {
+      acceleration_.setZero(3, store_.size());
+      if constexpr (integrates_rotation) angular_acceleration_.setZero(3, store_.size());
+    }
   }
 
   void step() {
@@ -131,11 +181,19 @@ class DemEngine {
   }
 
   void finish_step() {
-    compute_accelerations();
     const Index n3 = 3 * store_.size();
-    motion_.after_forces(store_.position.data(), store_.velocity.data(), acceleration_.data(), n3, params_.dt);
-    if constexpr (integrates_rotation)
-      motion_.spin_after_forces(store_.angular_velocity.data(), angular_acceleration_.data(), n3, params_.dt);
+    if constexpr (rates_from_forces) {
+      motion_.after_forces_scaled(store_.position.data(), store_.velocity.data(), store_.force.data(),
+                                  store_.inverse_mass.data(), n3, params_.dt);
+      if constexpr (integrates_rotation)
+        motion_.spin_after_forces_scaled(store_.angular_velocity.data(), store_.torque.data(),
+                                         store_.inverse_inertia.data(), n3, params_.dt);
+    } else {
+      compute_accelerations();
+      motion_.after_forces(store_.position.data(), store_.velocity.data(), acceleration_.data(), n3, params_.dt);
+      if constexpr (integrates_rotation)
+        motion_.spin_after_forces(store_.angular_velocity.data(), angular_acceleration_.data(), n3, params_.dt);
+    }
     domain_.wrap(store_.position);
     ++step_;
     if (params_.check_every_steps > 0 && step_ % params_.check_every_steps == 0) check_state();
@@ -219,7 +277,147 @@ class DemEngine {
   // Forces a list rebuild (and reorder, when due) at the next step, e.g. after moving particles by hand.
   void invalidate_lists() { force_rebuild_ = true; }
 
+  // Everything the next step reads, for a bit-identical restart (scene/scene_checkpoint.hpp,
+  // tests/physics/restart_test.cpp): particles, accelerations, integrator histories, pair and
+  // wall contact history with their lists, counters, and the pair list's reference positions
+  // (load rebuilds the list from them, the build being deterministic, and checks it equals the
+  // saved one). Call between steps. Load into an engine of the same recipe, materials, domain,
+  // Params and particle count; bit-identity also needs the same `threads` (the chunks fix the
+  // order of the force sums). Writer/Reader: io::CheckpointWriter/Reader.
+  template <class Writer>
+  void save_state(Writer& out) const {
+    out.write_value("dem.particles", static_cast<long long>(store_.size()));
+    out.write_value("dem.dt", params_.dt);
+    out.write_value("dem.skin", params_.skin);
+    const long long counters[4] = {step_, static_cast<long long>(rebuilds_), static_cast<long long>(pair_contacts_),
+                                   static_cast<long long>(wall_contacts_)};
+    out.write("dem.counters", counters, 4);
+    const int flags[2] = {force_rebuild_ ? 1 : 0, initial_forces_done_ ? 1 : 0};
+    out.write("dem.flags", flags, 2);
+    auto write_block = [&](const std::string& name, const auto& block) {
+      out.write("dem." + name, block.data(), static_cast<std::size_t>(block.size()));
+    };
+    particle_blocks(store_, write_block);
+    write_block("acceleration", acceleration_);
+    write_block("angular_acceleration", angular_acceleration_);
+    motion_.save_state(out, "dem.motion");
+    out.write("dem.pair_history", pair_history_);
+    out.write("dem.wall_history", wall_history_);
+    out.write("dem.wall_offsets", wall_offsets_);
+    out.write("dem.wall_index", wall_index_);
+    const Matrix3X& reference = broad_phase_.reference_position();
+    out.write("dem.list_reference", reference.data(), static_cast<std::size_t>(rebuilds_ > 0 ? reference.size() : 0));
+    out.write("dem.list_offsets", broad_phase_.offsets());
+    out.write("dem.list_neighbors", broad_phase_.neighbors());
+  }
+  // The particles alone from the start of a save_state() record sequence, e.g. to build the
+  // engine (or scene) that load_state() then completes.
+  template <class Reader>
+  static particles::ParticleStore read_particles(Reader& in) {
+    const long long n = in.template read_value<long long>("dem.particles");
+    require_in_range("checkpoint dem.particles", double(n), 0.0, 2147483646.0);
+    in.template read_value<real>("dem.dt");
+    in.template read_value<real>("dem.skin");
+    long long counters[4];
+    in.read("dem.counters", counters, 4);
+    int flags[2];
+    in.read("dem.flags", flags, 2);
+    particles::ParticleStore p;
+    p.resize(static_cast<Index>(n));
+    particle_blocks(p, [&](const std::string& name, auto& block) {
+      in.read("dem." + name, block.data(), static_cast<std::size_t>(block.size()));
+    });
+    return p;
+  }
+  template <class Reader>
+  void load_state(Reader& in) {
+    const Index n = store_.size();
+    const long long saved = in.template read_value<long long>("dem.particles");
+    if (saved != n) throw InvalidParameter("checkpoint dem.particles", double(saved), "this engine's " + std::to_string(n));
+    for (const char* name : {"dem.dt", "dem.skin"}) {
+      const real value = in.template read_value<real>(name);
+      const real own = std::string(name) == "dem.dt" ? params_.dt : params_.skin;
+      if (value != own) throw InvalidParameter(std::string("checkpoint ") + name, value, "this engine's " + std::to_string(own));
+    }
+    long long counters[4];
+    in.read("dem.counters", counters, 4);
+    int flags[2];
+    in.read("dem.flags", flags, 2);
+    step_ = counters[0];
+    rebuilds_ = static_cast<Index>(counters[1]);
+    pair_contacts_ = static_cast<Index>(counters[2]);
+    wall_contacts_ = static_cast<Index>(counters[3]);
+    force_rebuild_ = flags[0] != 0;
+    initial_forces_done_ = flags[1] != 0;
+    auto read_block = [&](const std::string& name, auto& block) {
+      in.read("dem." + name, block.data(), static_cast<std::size_t>(block.size()));
+    };
+    particle_blocks(store_, read_block);
+    read_block("acceleration", acceleration_);
+    read_block("angular_acceleration", angular_acceleration_);
+    // Indices that the next step dereferences are checked, so a corrupt file cannot make it read
+    // out of bounds: materials, ids (a permutation of 0..N-1, as ParticleStore::resize makes them).
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    for (Index i = 0; i < n; ++i) {
+      const int m = store_.material[static_cast<std::size_t>(i)];
+      if (m < 0 || m >= materials_.size())
+        throw InvalidParameter("checkpoint particle[" + std::to_string(i) + "].material", m,
+                               "[0, " + std::to_string(materials_.size() - 1) + "]");
+      const Index id = store_.id[static_cast<std::size_t>(i)];
+      if (id < 0 || id >= n || seen[static_cast<std::size_t>(id)]++)
+        throw InvalidParameter("checkpoint particle[" + std::to_string(i) + "].id", double(id), "each of 0.." + std::to_string(n - 1) + " once");
+    }
+    check_state();
+    motion_.load_state(in, "dem.motion");
+    in.read("dem.pair_history", pair_history_);
+    in.read("dem.wall_history", wall_history_);
+    in.read("dem.wall_offsets", wall_offsets_);
+    in.read("dem.wall_index", wall_index_);
+    std::vector<real> reference;
+    std::vector<Index> offsets;
+    std::vector<std::int32_t> neighbors;
+    in.read("dem.list_reference", reference);
+    in.read("dem.list_offsets", offsets);
+    in.read("dem.list_neighbors", neighbors);
+    if (rebuilds_ == 0) return;  // the next step builds the lists from scratch
+    if (reference.size() != static_cast<std::size_t>(3 * n))
+      throw InvalidParameter("checkpoint dem.list_reference size", double(reference.size()), std::to_string(3 * n));
+    broad_phase_.build(Eigen::Map<const Matrix3X>(reference.data(), 3, n), store_.radius, domain_);
+    if (broad_phase_.offsets() != offsets || broad_phase_.neighbors() != neighbors)
+      throw InvalidParameter("checkpoint dem.list_neighbors", double(neighbors.size()),
+                             "the pair list rebuilt from the saved reference positions (same skin and stencil)");
+    const std::size_t h = static_cast<std::size_t>(history_size);
+    if (pair_history_.size() != neighbors.size() * h || wall_offsets_.size() != static_cast<std::size_t>(has_walls ? n + 1 : 0) ||
+        wall_history_.size() != wall_index_.size() * h)
+      throw InvalidParameter("checkpoint dem.pair_history size", double(pair_history_.size()),
+                             "history_size x the list's and the wall list's entries");
+    bool wall_csr = wall_offsets_.empty() || (wall_offsets_.front() == 0 && wall_offsets_.back() == Index(wall_index_.size()));
+    for (std::size_t i = 1; i < wall_offsets_.size(); ++i) wall_csr = wall_csr && wall_offsets_[i] >= wall_offsets_[i - 1];
+    if (!wall_csr)
+      throw InvalidParameter("checkpoint dem.wall_offsets", double(wall_offsets_.size()), "a CSR offset array over dem.wall_index");
+    for (std::int32_t w : wall_index_)
+      if (w < 0 || w >= static_cast<std::int32_t>(walls_.size()))
+        throw InvalidParameter("checkpoint dem.wall_index", w, "[0, " + std::to_string(walls_.size()) + ")");
+    partition_pairs();
+  }
+
  private:
+  // The particle store's blocks of a checkpoint, in a fixed order (Store: const or not).
+  template <class Store, class Visit>
+  static void particle_blocks(Store& p, Visit&& visit) {
+    visit("position", p.position);
+    visit("velocity", p.velocity);
+    visit("angular_velocity", p.angular_velocity);
+    visit("force", p.force);
+    visit("torque", p.torque);
+    visit("radius", p.radius);
+    visit("mass", p.mass);
+    visit("inverse_mass", p.inverse_mass);
+    visit("inverse_inertia", p.inverse_inertia);
+    visit("material", p.material);
+    visit("id", p.id);
+  }
+
   static std::string axis_name(const char* q, int a) { return std::string(q) + "." + "xyz"[a]; }
 
   void validate_particles() const {
@@ -275,13 +473,18 @@ class DemEngine {
     if constexpr (has_history) {
       pair_snapshot_.capture(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.id);
       if constexpr (has_walls) wall_snapshot_.capture(wall_offsets_, wall_index_, wall_history_, store_.id, false);
+      // The snapshot holds what survives; the old per-candidate arrays go before the build.
+      std::vector<real>().swap(pair_history_);
+      std::vector<std::uint8_t>().swap(touching_);
     }
     if (params_.sort_every_rebuilds > 0 && rebuilds_ % params_.sort_every_rebuilds == 0) {
       const std::vector<Index> order = broad_phase_.cell_order(store_.position, store_.radius, domain_);
       store_.permute(order);
       motion_.permute(order, 3);
-      permute_columns(acceleration_, order);
-      if constexpr (integrates_rotation) permute_columns(angular_acceleration_, order);
+      if constexpr (!rates_from_forces) {
+        permute_columns(acceleration_, order);
+        if constexpr (integrates_rotation) permute_columns(angular_acceleration_, order);
+      }
     }
     broad_phase_.build(store_.position, store_.radius, domain_);
     ++rebuilds_;
@@ -295,8 +498,10 @@ class DemEngine {
             pair_snapshot_.restore(store_.id[static_cast<std::size_t>(i)],
                                    store_.id[static_cast<std::size_t>(nb[static_cast<std::size_t>(k)])],
                                    pair_history_.data() + k * history_size);
+      pair_snapshot_.clear();
     }
     if constexpr (has_walls) build_wall_candidates();
+    if constexpr (has_history) wall_snapshot_.clear();
     partition_pairs();
   }
 
@@ -371,6 +576,32 @@ class DemEngine {
       if constexpr (integrates_rotation) b.torque.resize(static_cast<std::size_t>(3 * (b.hi - b.lo)));
     }
     for (std::size_t t = static_cast<std::size_t>(team); t < buffers_.size(); ++t) buffers_[t] = ForceBuffer{};
+    // The pair kernel indexes with 32-bit ints (what GCC can gather with).
+    const double reach = std::max(3.0 * double(n), double(std::max(1, history_size)) * double(nb.size()));
+    if (reach >= 2147483647.0)
+      throw InvalidParameter("particles x 3 or pair candidates x history size", reach, "below 2^31 - 1 (32-bit kernel indices)");
+    blocks_.resize(static_cast<std::size_t>(team));
+    for (PairBlock& block : blocks_) block.reserve(PairBlock::default_capacity);
+    refresh_touching();
+  }
+
+  // touching_[k] is set when candidate k's history may be non-zero (it touched at the last
+  // evaluation); from the history itself after a rebuild or a checkpoint load. A zero history
+  // with the flag set or not behaves the same, so the flags need not be saved.
+  void refresh_touching() {
+    if constexpr (has_history) {
+      if (!blocked_) {
+        std::vector<std::uint8_t>().swap(touching_);
+        return;
+      }
+      const std::size_t m = broad_phase_.neighbors().size();
+      touching_.assign(m, 0);
+      for (std::size_t k = 0; k < m; ++k) {
+        bool set = false;
+        for (int c = 0; c < history_size; ++c) set = set || pair_history_[k * history_size + c] != 0.0;
+        touching_[k] = set ? 1 : 0;
+      }
+    }
   }
 
   int chunk_count() const { return chunk_begin_.size() > 1 ? static_cast<int>(chunk_begin_.size()) - 1 : 1; }
@@ -392,9 +623,156 @@ class DemEngine {
     if constexpr (integrates_rotation) store_.torque.setZero();
   }
 
+  // One chunk's contact list for a block of particles, structure of arrays: the pair (i, j),
+  // its candidate index k, the separation x_j - x_i and its square (pass A), and the force on
+  // i and n x F_t (pass B). Entries past the contacts are scratch. A few kB, reused.
+  struct PairBlock {
+    static constexpr std::size_t default_capacity = 256;
+    std::vector<std::int32_t> i, j, k;
+    std::vector<real> dx, dy, dz, dist2, fx, fy, fz, tx, ty, tz;
+    std::size_t capacity() const { return i.size(); }
+    void reserve(std::size_t count) {
+      if (count <= capacity()) return;
+      for (auto* a : {&i, &j, &k}) a->resize(count);
+      for (auto* a : {&dx, &dy, &dz, &dist2, &fx, &fy, &fz}) a->resize(count);
+      if constexpr (integrates_rotation)
+        for (auto* a : {&tx, &ty, &tz}) a->resize(count);
+    }
+  };
+
   // Pair forces of chunk `chunk`; `force`/`torque` hold 3 reals per particle from index `base`.
+  // Blocks of particles go through three passes (docs/performance.md, "pair loop"):
+  //   A. every candidate: separation, contact test, branch-free append to the block's contact
+  //      list; a contact that ended has its history zeroed (touching_ flags: no history read);
+  //   B. every contact of the block: the contact law, one straight-line body per contact over
+  //      structure-of-arrays inputs and outputs, which the compiler vectorises across contacts;
+  //   C. the forces and torques added in the candidate order of the old single loop, so the
+  //      sums, and the results, are bit-identical to it.
   template <bool Periodic>
   Index pair_range(int chunk, real* force, real* torque, Index base) {
+    return blocked_ ? pair_range_blocked<Periodic>(chunk, force, torque, base)
+                    : pair_range_direct<Periodic>(chunk, force, torque, base);
+  }
+  template <bool Periodic>
+  Index pair_range_blocked(int chunk, real* force, real* torque, Index base) {
+    const Index i0 = chunk_begin_[static_cast<std::size_t>(chunk)];
+    const Index i1 = chunk_begin_[static_cast<std::size_t>(chunk + 1)];
+    const Index* off = broad_phase_.offsets().data();
+    const std::int32_t* nb = broad_phase_.neighbors().data();
+    const real* x = store_.position.data();
+    const real* radius = store_.radius.data();
+    PairBlock& block = blocks_[static_cast<std::size_t>(chunk)];
+    std::uint8_t* touching = nullptr;
+    real* history = nullptr;
+    if constexpr (has_history) {
+      touching = touching_.data();
+      history = pair_history_.data();
+    }
+    force -= 3 * base;  // index by particle
+    if constexpr (integrates_rotation) torque -= 3 * base;
+    Index contacts = 0;
+    Index i = i0;
+    while (i < i1) {
+      // Pass A: whole particles until the block is full. Raw pointers in locals: the byte
+      // stores to `touching` could alias anything reached through members.
+      const Index first = i;
+      for (Index end = first; end < i1; ++end) {
+        const std::size_t candidates = static_cast<std::size_t>(off[end + 1] - off[first]);
+        if (candidates > block.capacity()) {
+          if (end == first) block.reserve(candidates);
+          break;
+        }
+      }
+      std::int32_t* bi = block.i.data();
+      std::int32_t* bj = block.j.data();
+      std::int32_t* bk = block.k.data();
+      real* bdx = block.dx.data();
+      real* bdy = block.dy.data();
+      real* bdz = block.dz.data();
+      real* bd2 = block.dist2.data();
+      const std::size_t capacity = block.capacity();
+      std::size_t n = 0;
+      for (; i < i1 && static_cast<std::size_t>(off[i + 1] - off[first]) <= capacity; ++i) {
+        const real xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+        const real ri = radius[i];
+        for (Index k = off[i]; k < off[i + 1]; ++k) {
+          const std::int32_t j = nb[k];
+          Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);
+          if constexpr (Periodic) d = domain_.minimum_image(d);
+          const real rsum = ri + radius[j];
+          const real dist2 = d.squaredNorm();
+          // 1 when touching (NaN too: evaluated, and caught by the checks). Integer arithmetic
+          // only, so that no branch depends on it (half of the candidates touch).
+          const unsigned in_contact = static_cast<unsigned>(!(dist2 >= rsum * rsum));
+          bi[n] = static_cast<std::int32_t>(i);
+          bj[n] = j;
+          bk[n] = static_cast<std::int32_t>(k);
+          bdx[n] = d[0];
+          bdy[n] = d[1];
+          bdz[n] = d[2];
+          bd2[n] = dist2;
+          n += in_contact;
+          if constexpr (has_history) {
+            // A contact that ended must restart from zero (rare: a predictable branch).
+            const unsigned was = touching[k];
+            touching[k] = static_cast<std::uint8_t>(in_contact);
+            if (was > in_contact)
+              for (int c = 0; c < history_size; ++c) history[k * history_size + c] = 0.0;
+          }
+        }
+      }
+      contacts += static_cast<Index>(n);
+      evaluate_block(block, n);  // pass B
+      // Pass C, contact by contact; a particle's contacts are consecutive.
+      const real* fx = block.fx.data();
+      const real* fy = block.fy.data();
+      const real* fz = block.fz.data();
+      const real* tx = block.tx.data();
+      const real* ty = block.ty.data();
+      const real* tz = block.tz.data();
+      std::size_t c = 0;
+      while (c < n) {
+        const std::int32_t p = bi[c];
+        const real rp = radius[p];
+        real fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
+        for (; c < n && bi[c] == p; ++c) {
+          const std::int32_t j = bj[c];
+          fi0 += fx[c];
+          fi1 += fy[c];
+          fi2 += fz[c];
+          force[3 * j] -= fx[c];
+          force[3 * j + 1] -= fy[c];
+          force[3 * j + 2] -= fz[c];
+          if constexpr (integrates_rotation) {
+            const real rj = radius[j];
+            ti0 += rp * tx[c];
+            ti1 += rp * ty[c];
+            ti2 += rp * tz[c];
+            torque[3 * j] += rj * tx[c];
+            torque[3 * j + 1] += rj * ty[c];
+            torque[3 * j + 2] += rj * tz[c];
+          }
+        }
+        force[3 * p] += fi0;
+        force[3 * p + 1] += fi1;
+        force[3 * p + 2] += fi2;
+        if constexpr (integrates_rotation) {
+          torque[3 * p] += ti0;
+          torque[3 * p + 1] += ti1;
+          torque[3 * p + 2] += ti2;
+        }
+      }
+      (void)tx;
+      (void)ty;
+      (void)tz;
+    }
+    return contacts;
+  }
+
+  // pair_range in one pass over the candidates, contact by contact (the kernel used when the
+  // blocked one cannot be vectorised; the same sums in the same order).
+  template <bool Periodic>
+  Index pair_range_direct(int chunk, real* force, real* torque, Index base) {
     const Index i0 = chunk_begin_[static_cast<std::size_t>(chunk)];
     const Index i1 = chunk_begin_[static_cast<std::size_t>(chunk + 1)];
     const Index* off = broad_phase_.offsets().data();
@@ -476,11 +854,98 @@ class DemEngine {
     return contacts;
   }
 
+  // Pass B of pair_range: the contact law for block contacts [0, n). Outputs the force on i
+  // (fx, fy, fz) and n x F_t (tx, ty, tz; torque on i is R_i n x F_t, on j R_j n x F_t).
+  FLUIDBED_DEM_KERNEL_OPTIONS void evaluate_block(PairBlock& block, std::size_t n) {
+    const real* v = store_.velocity.data();
+    const real* w = store_.angular_velocity.data();
+    const real* radius = store_.radius.data();
+    const real* mass = store_.mass.data();
+    const std::int32_t* material = store_.material.data();
+    const Coefficients* coefficients = pair_coefficients_.data();
+    const int materials = materials_.size();
+    const bool single = single_material_;
+    real* history_base = nullptr;
+    if constexpr (has_history) history_base = pair_history_.data();
+    const real dt = params_.dt;
+    const std::int32_t* bi = block.i.data();
+    const std::int32_t* bj = block.j.data();
+    const std::int32_t* bk = block.k.data();
+    const real* dx = block.dx.data();
+    const real* dy = block.dy.data();
+    const real* dz = block.dz.data();
+    const real* dist2 = block.dist2.data();
+    real* fx = block.fx.data();
+    real* fy = block.fy.data();
+    real* fz = block.fz.data();
+    real* tx = block.tx.data();
+    real* ty = block.ty.data();
+    real* tz = block.tz.data();
+    // Plain reals and 32-bit indices only: GCC 12 vectorises this body (gathers, scatters to
+    // the history, masked selects) but not one built from Eigen objects.
+    // By-value captures (a by-reference capture makes every pointer a memory load the stores
+    // might alias) and history copied through index arithmetic (GCC gathers base[index]).
+    auto body = [=](std::size_t c, const Coefficients& coefficient) FLUIDBED_DEM_INLINE_LAMBDA {
+      const int i = bi[c], j = bj[c];
+      const real ri = radius[i], rj = radius[j];
+      const real rsum = ri + rj;
+      const real dist = std::sqrt(dist2[c]);
+      contact::PairLane g;
+      g.normal[0] = dx[c] / dist;
+      g.normal[1] = dy[c] / dist;
+      g.normal[2] = dz[c] / dist;
+      g.overlap = rsum - dist;
+      g.effective_radius = ri * rj / rsum;
+      const real mi = mass[i], mj = mass[j];
+      g.effective_mass = mi * mj / (mi + mj);
+      for (int a = 0; a < 3; ++a) g.contact_velocity[a] = v[3 * i + a] - v[3 * j + a];
+      if constexpr (integrates_rotation) {
+        contact::Real3 spin;
+        for (int a = 0; a < 3; ++a) spin[a] = ri * w[3 * i + a] + rj * w[3 * j + a];
+        g.contact_velocity[0] += spin[1] * g.normal[2] - spin[2] * g.normal[1];
+        g.contact_velocity[1] += spin[2] * g.normal[0] - spin[0] * g.normal[2];
+        g.contact_velocity[2] += spin[0] * g.normal[1] - spin[1] * g.normal[0];
+      }
+      contact::Real3 xi{{0.0, 0.0, 0.0}};
+      const int h = history_size * bk[c];
+      if constexpr (has_history)
+        for (int a = 0; a < 3; ++a) xi[a] = history_base[h + a];
+      const contact::LaneForce f = model_.evaluate_lane(g, coefficient, xi, dt);
+      if constexpr (has_history)
+        for (int a = 0; a < 3; ++a) history_base[h + a] = xi[a];
+      fx[c] = f.force[0];
+      fy[c] = f.force[1];
+      fz[c] = f.force[2];
+      if constexpr (integrates_rotation) {
+        const contact::Real3& t = f.tangential;
+        tx[c] = g.normal[1] * t[2] - g.normal[2] * t[1];
+        ty[c] = g.normal[2] * t[0] - g.normal[0] * t[2];
+        tz[c] = g.normal[0] * t[1] - g.normal[1] * t[0];
+      }
+    };
+    if (single) {
+      const Coefficients coefficient = coefficients[0];
+#if defined(_OPENMP) && defined(__NO_MATH_ERRNO__)  // else sqrt blocks it (clang: -Wpass-failed)
+#pragma omp simd
+#endif
+      for (std::size_t c = 0; c < n; ++c) body(c, coefficient);
+    } else {
+      for (std::size_t c = 0; c < n; ++c)
+        body(c, coefficients[static_cast<std::size_t>(material[bi[c]] * materials + material[bj[c]])]);
+    }
+    (void)bk;
+    (void)w;
+    (void)tx;
+    (void)ty;
+    (void)tz;
+  }
+
   template <bool Periodic>
   void pair_loop() {
     const int team = chunk_count();
     if (team == 1) {
       if (chunk_begin_.size() < 2) chunk_begin_ = {0, store_.size()};
+      if (blocks_.empty()) blocks_.resize(1);
       pair_contacts_ = pair_range<Periodic>(0, store_.force.data(), store_.torque.data(), 0);
       return;
     }
@@ -604,6 +1069,9 @@ class DemEngine {
   int threads_ = 1;
   std::vector<Index> chunk_begin_;
   std::vector<ForceBuffer> buffers_;
+  std::vector<PairBlock> blocks_;        // per chunk
+  std::vector<std::uint8_t> touching_;   // per pair candidate (blocked kernel, recipes with history)
+  bool blocked_ = false;                 // Params::pair_kernel resolved
   bool initial_forces_done_ = false;
 };
 

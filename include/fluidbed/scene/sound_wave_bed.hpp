@@ -2,16 +2,22 @@
 //   settle    particles on a lattice settled under gravity, gas off (bed_builder.hpp)
 //   fluidize  gas on: the inlet superficial velocity ramped (eq. 14) to velocity_factor x U_mf and
 //             held; free-slip side walls, Riemann-invariant outlet at the ambient pressure on top
-//   lift      every particle raised by `lift` and released; the gas keeps its conserved state
-//             (eps rho, eps rho u), so the gas under and in the lifted bed expands (SPEC §3.1:
-//             rho = (eps rho)/eps after the particles move) — this is the disturbance
+//   lift      every particle raised by `lift` and released; by default the gas keeps its
+//             conserved state (eps rho, eps rho u), SPEC §3.1's rule for moving particles:
+//             rho = (eps rho)/eps drops by the factor eps in the gap left under the bed, and
+//             that suction pulls the bed down. `LiftGas::keep_pressure` keeps p and u per cell
+//             instead: then the lifted bed, still fluidized at 1.1 U_mf, floats and barely rings
+//             (measured: P0 ~ 15 Pa, no oscillation; docs/sound-wave-bed.md).
 //   record    width-averaged pressure and particle vertical velocity per cell row, every
 //             `probe_every` steps, from the release on
 // The Table 1 values are the defaults; `for_case` gives Table 2's cases 1–4 and the `quick`
-// case: the same physics in a bed 2 cells (0.9 mm) wide with periodic sides, 1/6 of case 1's
-// particles, so it runs in minutes. Tested in tests/physics/sound_wave_pipeline_test.cpp.
+// case: case 1's height and physics in a column one cell (0.45 mm) wide with periodic sides,
+// 1/12 of case 1's particles, the voidage rebuilt every 10 steps (eps error ~1e-5,
+// docs/coupling.md) and 20 ms recorded (two periods), so it runs in minutes. A shorter bed
+// would be cheaper but is overdamped (eq. 3: tau ~ 1/omega^2 ~ h^2; at h = 11 mm tau omega < 1). Tested in tests/physics/sound_wave_pipeline_test.cpp.
 #pragma once
 
+#include <fluidbed/analysis/probe_series.hpp>
 #include <fluidbed/drag/beetstra.hpp>
 #include <fluidbed/fluid/gas_solver.hpp>
 #include <fluidbed/io/progress.hpp>
@@ -34,10 +40,12 @@ struct SoundWaveRecipe : PaperDemRecipe {
   using voidage_scheme = voidage::ExactOverlap;
 };
 
+enum class LiftGas { keep_pressure, keep_conserved };
+
 struct SoundWaveConfig {
   std::string case_name = "quick";
-  Index particles = 17967;              // quick: 107,800 x 2/12
-  Index cells_x = 2, cells_y = 208;     // interior gas cells (one across the depth)
+  Index particles = 8983;               // quick: 107,800 x 1/12
+  Index cells_x = 1, cells_y = 208;     // interior gas cells (one across the depth)
   real cell_dx = 0.45e-3, cell_dy = 0.6e-3, depth = 1.25e-3;  // [m]
   bool periodic_x = true;               // quick: periodic sides; cases 1-4: walls
   real mean_diameter = 150e-6, diameter_half_width = 6.25e-6;  // [m]
@@ -49,13 +57,19 @@ struct SoundWaveConfig {
   real minimum_fluidization_velocity = 0.0085;  // U_mf [m s^-1] (Table 1)
   real velocity_factor = 1.1;           // inlet target = velocity_factor x U_mf
   real ramp_time = 0.004;               // inlet ramp duration [s]
-  real fluidize_time = 0.02;            // gas-on time before the lift [s]
+  real fluidize_time = 0.02;            // longest gas-on time before the lift [s]
+  real steady_window = 1e-3;            // [s] the pressure drop is averaged over windows this long;
+  real steady_tolerance = 0.01;         // fluidized once two consecutive window means after the ramp
+                                        // differ by less than this fraction (0: always fluidize_time)
   real lift = 1.5e-3;                   // [m]
-  real record_time = 0.03;              // [s] after the release
+  LiftGas lift_gas = LiftGas::keep_conserved;  // what the gas keeps across the lift (see above)
+  real record_time = 0.02;              // [s] after the release
+  int voidage_every = 10;               // rebuild the voidage weights every k steps (cases 1-4: 1)
   int probe_every = 20;                 // steps between probe samples
   real dt = 3.25e-7;                    // [s]
   std::uint64_t seed = 1;
   real settle_gravity_factor = 30.0, settle_restitution = 0.3;
+  int threads = 1;                      // OpenMP chunks of the DEM force loops (0: all available)
 
   real ambient_pressure() const { return gas_density * gas_constant * temperature; }
   real inlet_velocity() const { return velocity_factor * minimum_fluidization_velocity; }
@@ -74,6 +88,7 @@ struct SoundWaveConfig {
         c.cells_y = rows[k];
         c.cells_x = 12;
         c.periodic_x = false;
+        c.voidage_every = 1;
         c.record_time = 0.03 + 0.02 * k;  // taller beds ring longer (tau grows ~h^2)
         return c;
       }
@@ -100,12 +115,16 @@ struct SoundWaveConfig {
     require_in_range("velocity_factor", velocity_factor, 0.0, 100.0);
     require_positive("ramp_time", ramp_time);
     require_in_range("fluidize_time", fluidize_time, ramp_time, 100.0);
+    require_positive("steady_window", steady_window);
+    require_in_range("steady_tolerance", steady_tolerance, 0.0, 1.0);
     require_in_range("lift", lift, 0.0, 0.5 * real(cells_y) * cell_dy);
     require_positive("record_time", record_time);
     require_in_range("probe_every", probe_every, 1, 1000000);
     require_positive("dt", dt);
     require_in_range("settle_gravity_factor", settle_gravity_factor, 1.0, 1000.0);
     require_in_range("settle_restitution", settle_restitution, 0.0, 1.0, true, false);
+    require_in_range("threads", threads, 0, 4096);
+    require_in_range("voidage_every", voidage_every, 1, 1000);
   }
 };
 
@@ -116,6 +135,29 @@ struct SoundWaveProbes {
   std::vector<real> height;   // row centres above the bottom [m]
   std::vector<std::vector<real>> pressure, particle_velocity;  // [sample][row]
 };
+
+// The probes of the rows inside the bed (centre below the fluidized height) as fit inputs.
+inline void bed_probe_series(const SoundWaveProbes& probes, real bed_height, analysis::ProbeSeries& pressure,
+                       analysis::ProbeSeries& velocity) {
+  std::vector<Index> p_rows, u_rows;
+  for (std::size_t j = 0; j < probes.height.size(); ++j) {
+    if (probes.height[j] >= bed_height) continue;
+    p_rows.push_back(static_cast<Index>(j));
+    bool finite = true;
+    for (const auto& sample : probes.particle_velocity) finite = finite && std::isfinite(sample[j]);
+    if (finite) u_rows.push_back(static_cast<Index>(j));
+  }
+  auto fill = [&](analysis::ProbeSeries& s, const std::vector<Index>& rows, const auto& data) {
+    s.time = probes.time;
+    s.height.clear();
+    for (Index j : rows) s.height.push_back(probes.height[static_cast<std::size_t>(j)]);
+    s.value.resize(static_cast<Index>(probes.time.size()), static_cast<Index>(rows.size()));
+    for (std::size_t i = 0; i < probes.time.size(); ++i)
+      for (std::size_t k = 0; k < rows.size(); ++k) s.value(static_cast<Index>(i), static_cast<Index>(k)) = data[i][static_cast<std::size_t>(rows[k])];
+  };
+  fill(pressure, p_rows, probes.pressure);
+  fill(velocity, u_rows, probes.particle_velocity);
+}
 
 template <class Recipe = SoundWaveRecipe>
 class SoundWaveBed {
@@ -143,6 +185,7 @@ class SoundWaveBed {
     bed.dt = config_.dt;
     bed.gravity_factor = config_.settle_gravity_factor;
     bed.restitution = config_.settle_restitution;
+    bed.threads = config_.threads;
     return build_settled_bed<Recipe>(bed, progress, report);
   }
 
@@ -152,6 +195,8 @@ class SoundWaveBed {
     table.add(config_.material);
     typename Scene::Params params;
     params.dem.dt = config_.dt;
+    params.dem.threads = config_.threads;
+    params.voidage_every = config_.voidage_every;
     params.gas.eos.temperature = config_.temperature;
     params.gas.eos.gas_constant = config_.gas_constant;
     params.gas.viscosity.viscosity = config_.viscosity;
@@ -177,26 +222,66 @@ class SoundWaveBed {
     return scene;
   }
 
-  // Stage 2: gas on for fluidize_time. `observe(scene)` is called every step (probes, progress).
-  void fluidize(Scene& scene, io::Progress& progress) const {
+  // Stage 2: gas on, the inlet ramped (eq. 14) and held, until the pressure drop is steady: the
+  // means over two consecutive `steady_window`s after the ramp differ by less than
+  // steady_tolerance (relative), or fluidize_time has passed. Returns what was reached.
+  struct FluidizeResult {
+    real time = 0.0;            // [s] gas-on time used
+    real pressure_drop = 0.0;   // [Pa] mean over the last window
+    real last_change = 0.0;     // [-] relative change between the last two windows
+    bool steady = false;
+  };
+  FluidizeResult fluidize(Scene& scene, io::Progress& progress) const {
     progress.start_stage("fluidize", config_.fluidize_time);
     progress.set_stage_sim_start(0.0);
     const long long steps = static_cast<long long>(std::llround(config_.fluidize_time / config_.dt));
-    for (long long s = 0; s < steps; ++s) {
+    const long long window = std::max<long long>(1, std::llround(config_.steady_window / config_.dt));
+    const long long ramp_steps = static_cast<long long>(std::ceil(config_.ramp_time / config_.dt));
+    FluidizeResult out;
+    real sum = 0.0, previous = std::nan("");
+    long long s = 0;
+    for (; s < steps; ++s) {
       scene.step();
-      if (s % 200 == 0) progress.update(scene.gas().time(), 200, "bottom pressure drop " + std::to_string(pressure_drop(scene)) + " Pa");
+      sum += pressure_drop(scene);
+      if ((s + 1) % window == 0) {
+        const real mean = sum / real(window);
+        sum = 0.0;
+        out.pressure_drop = mean;
+        if (s + 1 > ramp_steps + window && std::isfinite(previous)) {
+          out.last_change = std::abs(mean - previous) / std::max(std::abs(mean), std::abs(previous));
+          if (config_.steady_tolerance > 0.0 && out.last_change < config_.steady_tolerance) {
+            out.steady = true;
+            ++s;
+            break;
+          }
+        }
+        if (s + 1 > ramp_steps) previous = mean;
+      }
+      if (s % 200 == 0) progress.update(real(s + 1) * config_.dt, 200, "bottom pressure drop " + std::to_string(pressure_drop(scene)) + " Pa");
     }
+    out.time = real(s) * config_.dt;
+    return out;
   }
 
-  // Stage 3: raise every particle by `lift`; the gas state is left as it is.
+  // Stage 3: raise every particle by `lift`; the gas keeps its pressure and velocity per cell
+  // (or its conserved state, see LiftGas). Its AB3 history restarts: the rates of the old state
+  // do not belong to the new one.
   void lift(Scene& scene) const {
     auto& p = scene.particles();
-    p.position.row(1).array() += config_.lift;
     for (Index i = 0; i < p.size(); ++i)
-      if (p.position(1, i) + p.radius(i) > domain_.upper[1])
+      if (p.position(1, i) + config_.lift + p.radius(i) > domain_.upper[1])
         throw InvalidParameter("lift", config_.lift, "small enough that the lifted bed stays in the domain");
+    ArrayX density;
+    Matrix3X velocity;
+    scene.gas().fill_density(density);
+    scene.gas().fill_velocity(velocity);
+    p.position.row(1).array() += config_.lift;
     scene.dem().invalidate_lists();
     scene.update_voidage();
+    if (config_.lift_gas == LiftGas::keep_pressure) {
+      scene.gas().set_primitive(density, velocity);
+      scene.gas().reset_history();
+    }
   }
 
   // Stage 4: record for record_time after the release.

@@ -180,6 +180,16 @@ class HalfPairList {
     return bytes;
   }
 
+  // Frees what only a build uses (the cell bins, the cell-sorted copy of the particles and the
+  // per-thread scan buffers, about 67 B per particle at 4.5 candidates per particle); the
+  // list itself (offsets, neighbours) stays. The next build allocates them again. VerletList
+  // calls it after each build, since it rebuilds rarely (docs/performance.md, memory).
+  void release_scratch() {
+    bins_ = CellBins{};
+    std::vector<SortedParticle>().swap(sorted_);
+    std::vector<IndexBuffer>().swap(buffers_);
+  }
+
   // Cells at most a few per particle: a huge sparse box gets wider cells, not a huge grid.
   static Index max_cells(Index n) { return 4 * n + 4096; }
 

@@ -39,6 +39,7 @@ class VerletList {
   // Unconditional rebuild; the positions become the reference for the displacement test.
   void build(const Matrix3X& position, const ArrayX& radius, const Domain& domain) {
     list_.build(position, radius, domain, params_);
+    list_.release_scratch();  // rebuilt rarely: the search scratch is not kept between builds
     reference_position_ = position;
     reference_radius_ = radius;
     reference_domain_ = domain;
@@ -65,6 +66,9 @@ class VerletList {
   // Largest displacement since the previous build, as measured by the last update() [m].
   real last_max_displacement() const { return last_max_displacement_; }
   const HalfPairList& list() const { return list_; }
+  // Positions of the last build: rebuilding from them reproduces the list exactly (the build is
+  // deterministic), which is how a checkpoint restores it (scene/scene_checkpoint.hpp).
+  const Matrix3X& reference_position() const { return reference_position_; }
 
   // True on the first call, when the particle count, the radii or the domain changed, or when
   // the largest displacement since the last build exceeds skin/2 (records it).

@@ -1,0 +1,97 @@
+// DemEngine's two pair kernels (Params::pair_kernel): the blocked kernel (contact test, contact
+// law across contacts, sums) gives the single-pass kernel's results, serial and with two
+// chunks, for a recipe with tangential history and torques and for a frictionless one.
+#include <fluidbed/particles/packing.hpp>
+#include <fluidbed/scene/dem_engine.hpp>
+#include <fluidbed/scene/recipes.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <random>
+
+using namespace fluidbed;
+
+namespace {
+
+struct Result {
+  Matrix3X position, velocity, angular_velocity;
+  Index contacts = 0, wall_contacts = 0, rebuilds = 0;
+};
+
+// A jammed, jostling block of 3000 paper particles (grown 5 % after a lattice placement, random
+// velocities) in a walled box; a small skin makes the lists rebuild and reorder often, so
+// contacts start, end and have their history carried across rebuilds.
+template <class Recipe>
+Result run(scene::PairKernel kernel, int threads) {
+  particles::PackingParams pack;
+  pack.upper = Vec3(1.5e-3, 6e-3, 1.5e-3);
+  pack.count = 3000;
+  pack.mean_diameter = 150e-6;
+  pack.diameter_half_width = 6.25e-6;
+  pack.lattice = particles::Lattice::simple_cubic;
+  pack.lattice_spacing = 156.25e-6;
+  const particles::Packing packing = particles::lattice_packing(pack);
+  particles::ParticleStore p;
+  p.resize(pack.count);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<real> speed(-0.05, 0.05);
+  for (Index i = 0; i < pack.count; ++i) {
+    p.set_sphere(i, packing.position.col(i), 1.05 * packing.radius(i), particles::paper_material().density);
+    p.velocity.col(i) = Vec3(speed(rng), speed(rng), speed(rng));
+  }
+  particles::MaterialTable table;
+  table.add(particles::paper_material());
+  search::Domain domain;
+  domain.upper = pack.upper;
+  typename scene::DemEngine<Recipe>::Params params;
+  params.pair_kernel = kernel;
+  params.threads = threads;
+  params.skin = 3e-6;
+  params.sort_every_rebuilds = 2;
+  scene::DemEngine<Recipe> engine(p, table, domain, params);
+  for (int n = 0; n < 80; ++n) engine.step();
+  Result out;
+  const auto& q = engine.particles();
+  out.position.resize(3, q.size());
+  out.velocity.resize(3, q.size());
+  out.angular_velocity.resize(3, q.size());
+  for (Index i = 0; i < q.size(); ++i) {
+    const Index id = q.id[static_cast<std::size_t>(i)];
+    out.position.col(id) = q.position.col(i);
+    out.velocity.col(id) = q.velocity.col(i);
+    out.angular_velocity.col(id) = q.angular_velocity.col(i);
+  }
+  out.contacts = engine.pair_contact_count();
+  out.wall_contacts = engine.wall_contact_count();
+  out.rebuilds = engine.list_rebuilds();
+  return out;
+}
+
+template <class Recipe>
+void check_kernels(int threads) {
+  const Result single = run<Recipe>(scene::PairKernel::single_pass, threads);
+  const Result blocked = run<Recipe>(scene::PairKernel::blocked, threads);
+  REQUIRE(single.contacts > 1000);  // the pair loop has real work, and more than one block
+  REQUIRE(single.rebuilds > 3);     // history went through several remaps
+  CHECK(blocked.rebuilds == single.rebuilds);
+  // Both kernels evaluate the same expressions and add the forces in the same order; where the
+  // blocked one is vectorised (-fno-math-errno) the compiler contracts multiply-adds
+  // differently, one rounding (1e-16 relative) per operation, which the chaotic jammed
+  // network amplifies over 80 steps (as the re-associated sums of dem_threads_test.cpp: same
+  // bounds). A lost, doubled or mis-signed contact force, torque or stale history changes the
+  // velocities by O(1) of the 0.05 m/s they change by.
+  CHECK((blocked.velocity - single.velocity).norm() <= 1e-6 * single.velocity.norm());
+  CHECK((blocked.position - single.position).norm() <= 1e-9 * single.position.norm());
+  if constexpr (scene::DemEngine<Recipe>::integrates_rotation) {
+    REQUIRE(single.angular_velocity.norm() > 0.0);
+    CHECK((blocked.angular_velocity - single.angular_velocity).norm() <= 1e-6 * single.angular_velocity.norm());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("blocked pair kernel gives the single-pass results", "[scene][kernel]") {
+  SECTION("paper recipe, one chunk") { check_kernels<scene::PaperDemRecipe>(1); }
+  SECTION("paper recipe, two chunks") { check_kernels<scene::PaperDemRecipe>(2); }
+  SECTION("frictionless recipe, one chunk") { check_kernels<scene::FrictionlessDemRecipe>(1); }
+}
