@@ -20,6 +20,7 @@ option(FLUIDBED_BUILD_TESTS "Build the fluidbed test suite" ${FLUIDBED_TOP_LEVEL
 option(FLUIDBED_BUILD_EXAMPLES "Build the fluidbed example drivers" ${FLUIDBED_TOP_LEVEL})
 option(FLUIDBED_BUILD_BENCH "Build the fluidbed benchmarks" ${FLUIDBED_TOP_LEVEL})
 option(FLUIDBED_NATIVE "Compile our own drivers, tests and benches with -march=native" ON)
+option(FLUIDBED_HEADER_CHECK "Compile every public header alone (a build-time test)" ON)
 option(FLUIDBED_SANITIZE "Build our own targets with AddressSanitizer + UBSan" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds fluidbed's tests with g++ (Release) and runs the default suite (everything but
-# the [long] validation runs), then checks that the suite also compiles with clang++.
+# the [long] validation runs), then checks that the suite also compiles with clang++ (at -O0: a compile check).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -9,8 +9,10 @@ cmake -S . -B build -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release >/dev/nu
 cmake --build build -j"$jobs"
 (cd build && ctest -LE long --output-on-failure -j"$jobs")
 if [ "${FLUIDBED_SKIP_CLANG:-0}" != "1" ]; then
-  cmake -S . -B build-clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
-        -DFLUIDBED_BUILD_BENCH=OFF -DFLUIDBED_BUILD_EXAMPLES=OFF >/dev/null
+  # A compile check only (the g++ build above runs the suite): -O0 and no header check, to
+  # keep CI's build time down.
+  cmake -S . -B build-clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 \
+        -DFLUIDBED_BUILD_BENCH=OFF -DFLUIDBED_BUILD_EXAMPLES=OFF -DFLUIDBED_HEADER_CHECK=OFF >/dev/null
   cmake --build build-clang -j"$jobs"
   echo "fluidbed: the test suite also compiles with clang++"
 fi

@@ -36,18 +36,22 @@ foreach(_src ${_physics})
   fluidbed_add_test_executable(physics_${_name} ${_src})
 endforeach()
 
-# Every public header compiles on its own: one translation unit per header.
-file(GLOB_RECURSE _headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
-     ${PROJECT_SOURCE_DIR}/include/fluidbed/*.hpp)
-set(_header_tus)
-foreach(_h ${_headers})
-  string(MAKE_C_IDENTIFIER ${_h} _id)
-  set(_tu ${CMAKE_CURRENT_BINARY_DIR}/header_check/${_id}.cpp)
-  file(CONFIGURE OUTPUT ${_tu} CONTENT "#include <${_h}>\n#include <${_h}>\n")
-  list(APPEND _header_tus ${_tu})
-endforeach()
-add_library(fluidbed_header_check OBJECT ${_header_tus})
-target_link_libraries(fluidbed_header_check PRIVATE fluidbed_private)
+# Every public header compiles on its own: one translation unit per header, at -O0 (nothing
+# is instantiated, so optimising buys nothing but build time).
+if(FLUIDBED_HEADER_CHECK)
+  file(GLOB_RECURSE _headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+       ${PROJECT_SOURCE_DIR}/include/fluidbed/*.hpp)
+  set(_header_tus)
+  foreach(_h ${_headers})
+    string(MAKE_C_IDENTIFIER ${_h} _id)
+    set(_tu ${CMAKE_CURRENT_BINARY_DIR}/header_check/${_id}.cpp)
+    file(CONFIGURE OUTPUT ${_tu} CONTENT "#include <${_h}>\n#include <${_h}>\n")
+    list(APPEND _header_tus ${_tu})
+  endforeach()
+  add_library(fluidbed_header_check OBJECT ${_header_tus})
+  target_link_libraries(fluidbed_header_check PRIVATE fluidbed_private)
+  target_compile_options(fluidbed_header_check PRIVATE -O0)
+endif()
 
 # The installed package works for a consumer: install to a scratch prefix, then
 # configure and build tests/consumer against it with find_package(fluidbed).
@@ -76,8 +80,18 @@ if(FLUIDBED_BUILD_EXAMPLES)
   add_test(NAME example_rejects_unknown_option COMMAND sound_wave_bed --no-such-option)
   add_test(NAME example_rejects_malformed_number COMMAND sound_wave_bed --dt 1e-7x)
   add_test(NAME example_rejects_out_of_range COMMAND sound_wave_bed --particle-density -5)
+  # A restarted run (from the settled bed and from the fluidized checkpoint) writes the same probes.
+  add_test(NAME example_sound_wave_bed_restart
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_restart_probes.sh $<TARGET_FILE:sound_wave_bed> ${_smoke}/sound_wave_restart)
+  set_tests_properties(example_sound_wave_bed_restart PROPERTIES TIMEOUT 900)
   set_tests_properties(example_rejects_unknown_option example_rejects_malformed_number example_rejects_out_of_range
                        PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(example_two_particle_collision example_table6_check example_gas_column_acoustics
                        example_settle_bed example_sound_wave_bed PROPERTIES TIMEOUT 600)
+endif()
+
+# The stability sweep bench in its smoke form (a few CPU seconds; figures, never pass/fail on time).
+if(FLUIDBED_BUILD_BENCH)
+  add_test(NAME bench_stability_sweep_quick COMMAND bench_stability_sweep --quick)
+  set_tests_properties(bench_stability_sweep_quick PROPERTIES TIMEOUT 300)
 endif()

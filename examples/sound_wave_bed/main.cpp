@@ -4,12 +4,16 @@
 
 #include <fluidbed/io/options.hpp>
 #include <fluidbed/io/particle_state_file.hpp>
+#include <fluidbed/scene/scene_checkpoint.hpp>
 #include <fluidbed/scene/sound_wave_bed.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -19,7 +23,7 @@ using namespace fluidbed;
 
 int main(int argc, char** argv) {
   io::Options opt("sound_wave_bed", "Khawaja et al.'s sound-wave study: settle, fluidize, lift and drop, fit the standing wave.");
-  opt.add_string("case", "quick", "Table 2 case (1-4) or the quick bed (2 cells wide, periodic sides)", {"quick", "1", "2", "3", "4"});
+  opt.add_string("case", "quick", "Table 2 case (1-4) or the quick bed (case 1 height, 1 cell wide, periodic sides)", {"quick", "1", "2", "3", "4"});
   opt.add_int("particles", 0, "override the case's particle count (0: the case's)", 0, 10000000);
   opt.add_int("cells-x", 0, "override the bed width in cells (0: the case's)", 0, 4096);
   opt.add_int("cells-y", 0, "override the domain height in cells (0: the case's)", 0, 65536);
@@ -38,7 +42,11 @@ int main(int argc, char** argv) {
   opt.add_real("ramp-time", 0.004, "s", "inlet ramp duration (eq. 14)", 1e-6, 10.0);
   opt.add_real("fluidize-time", 0.02, "s", "gas-on time before the lift", 1e-6, 100.0);
   opt.add_real("lift", 1.5e-3, "m", "lift of every particle before the drop", 0.0, 0.1);
+  opt.add_string("lift-gas", "keep-conserved", "what the gas keeps across the lift: its conserved state (eps rho, eps rho u; "
+                 "SPEC 3.1) or its pressure and velocity per cell", {"keep-conserved", "keep-pressure"});
   opt.add_real("record-time", 0.0, "s", "recording time after the release (0: the case's)", 0.0, 100.0);
+  opt.add_int("voidage-every", 0, "rebuild the voidage every k steps (0: the case's; quick 10, cases 1-4 1)", 0, 1000);
+  opt.add_real("steady-tolerance", 0.01, "-", "fluidized once 1 ms means of the pressure drop change less than this (0: full fluidize-time)", 0.0, 1.0);
   opt.add_int("probe-every", 20, "steps between probe samples", 1, 1000000);
   opt.add_real("dt", 3.25e-7, "s", "time step", 1e-12, 1e-3);
   opt.add_int("seed", 1, "random seed of the initial placement", 0);
@@ -47,7 +55,8 @@ int main(int argc, char** argv) {
   opt.add_int("threads", 2, "OpenMP threads", 1, 256);
   opt.add_int("vtk-every", 0, "steps between VTK snapshots while recording (0: start and end only)", 0);
   opt.add_string("out", "sound_wave_out", "output folder");
-  opt.add_string("restart", "", "settled-bed checkpoint (settled_state.bin) to continue from");
+  opt.add_string("restart", "", "continue from a settled bed (settled_state.bin: fluidize next) or a fluidized scene "
+                 "(fluidized_checkpoint.bin: lift next), bit-identical to the run that wrote it");
   opt.add_flag("quiet", "no progress lines");
   try {
     if (!opt.parse(argc, argv)) {
@@ -71,11 +80,15 @@ int main(int argc, char** argv) {
     config.ramp_time = opt.real("ramp-time");
     config.fluidize_time = opt.real("fluidize-time");
     config.lift = opt.real("lift");
+    if (opt.integer("voidage-every") > 0) config.voidage_every = static_cast<int>(opt.integer("voidage-every"));
+    config.steady_tolerance = opt.real("steady-tolerance");
+    config.lift_gas = opt.string("lift-gas") == "keep-conserved" ? scene::LiftGas::keep_conserved : scene::LiftGas::keep_pressure;
     config.probe_every = static_cast<int>(opt.integer("probe-every"));
     config.dt = opt.real("dt");
     config.seed = static_cast<std::uint64_t>(opt.integer("seed"));
     config.settle_gravity_factor = opt.real("settle-gravity-factor");
     config.settle_restitution = opt.real("settle-restitution");
+    config.threads = static_cast<int>(opt.integer("threads"));
     config.validate();
 #ifdef _OPENMP
     omp_set_num_threads(static_cast<int>(opt.integer("threads")));
@@ -88,15 +101,27 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     io::Progress progress(!opt.flag("quiet"), 5.0);
     scene::SoundWaveBed<> study(config);
-    particles::ParticleStore settled;
-    if (opt.string("restart").empty()) {
-      settled = study.settle(progress);
-      examples::save_particles((out / "settled_state.bin").string(), settled);
+    using Scene = scene::SoundWaveBed<>::Scene;
+    const std::string restart = opt.string("restart");
+    std::unique_ptr<Scene> scene;
+    if (!restart.empty() && scene::is_scene_checkpoint(restart)) {
+      // The whole coupled state after the fluidize stage: no settle, no fluidize.
+      scene = study.make_scene(scene::checkpoint_particles<Scene::Dem>(restart));
+      const auto header = scene::load_checkpoint(*scene, restart);
+      if (header.tag != "fluidized")
+        throw std::runtime_error("'" + restart + "' is a '" + header.tag + "' checkpoint, expected 'fluidized'");
     } else {
-      settled = examples::load_particles(opt.string("restart"));
+      particles::ParticleStore settled;
+      if (restart.empty()) {
+        settled = study.settle(progress);
+        examples::save_particles((out / "settled_state.bin").string(), settled);
+      } else {
+        settled = examples::load_particles(restart);
+      }
+      scene = study.make_scene(settled);
+      study.fluidize(*scene, progress);
+      scene::save_checkpoint(*scene, (out / "fluidized_checkpoint.bin").string(), "fluidized");
     }
-    auto scene = study.make_scene(settled);
-    study.fluidize(*scene, progress);
     const scene::BedSummary bed = scene::summarize_bed(scene->particles(), study.domain());
     const real fluidized_drop = study.pressure_drop(*scene);
     examples::write_snapshot(out, "fluidized", *scene, study.grid());

@@ -72,29 +72,6 @@ struct RunFacts {
   Index particles = 0;
 };
 
-// The probes of the rows inside the bed (centre below the fluidized height) as fit inputs.
-inline void bed_series(const scene::SoundWaveProbes& probes, real bed_height, analysis::ProbeSeries& pressure,
-                       analysis::ProbeSeries& velocity) {
-  std::vector<Index> p_rows, u_rows;
-  for (std::size_t j = 0; j < probes.height.size(); ++j) {
-    if (probes.height[j] >= bed_height) continue;
-    p_rows.push_back(static_cast<Index>(j));
-    bool finite = true;
-    for (const auto& sample : probes.particle_velocity) finite = finite && std::isfinite(sample[j]);
-    if (finite) u_rows.push_back(static_cast<Index>(j));
-  }
-  auto fill = [&](analysis::ProbeSeries& s, const std::vector<Index>& rows, const auto& data) {
-    s.time = probes.time;
-    s.height.clear();
-    for (Index j : rows) s.height.push_back(probes.height[static_cast<std::size_t>(j)]);
-    s.value.resize(static_cast<Index>(probes.time.size()), static_cast<Index>(rows.size()));
-    for (std::size_t i = 0; i < probes.time.size(); ++i)
-      for (std::size_t k = 0; k < rows.size(); ++k) s.value(static_cast<Index>(i), static_cast<Index>(k)) = data[i][static_cast<std::size_t>(rows[k])];
-  };
-  fill(pressure, p_rows, probes.pressure);
-  fill(velocity, u_rows, probes.particle_velocity);
-}
-
 // Returns false (after writing probes.csv and a summary with "fit_error") when the probes
 // cannot be fitted, e.g. a bed too short or a recording too brief.
 inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfig& config,
@@ -106,7 +83,7 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
     csv.flush();
   }
   analysis::ProbeSeries pressure, velocity;
-  bed_series(probes, facts.bed.height, pressure, velocity);
+  scene::bed_probe_series(probes, facts.bed.height, pressure, velocity);
   analysis::StandingWaveFitOptions fit_options;
   fit_options.time_origin = 0.0;
   fit_options.bottom = 0.0;
@@ -140,6 +117,9 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
   io::Json parameters = io::Json::object();
   for (const auto& kv : options.values()) parameters.set(kv.first, kv.second);
   const double rate = double(facts.particles) * double(facts.steps) / facts.wall_seconds;
+  // The paper's u_s = 2 omega h / pi uses the bed's geometric height; the fit's h (where the
+  // pressure mode's node sits) is lower when the top of the bed is loose. Both are reported.
+  const real speed_measured_height = 2.0 * e.omega.value * facts.bed.height / pi;
   io::Json summary = io::Json::object(
       {{"case", config.case_name},
        {"particles", (long long)facts.particles},
@@ -151,6 +131,7 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
        {"tau_s", e.damping_time.value},
        {"omega_rad_s", e.omega.value},
        {"speed_of_sound_m_s", io::Json::object({{"from_omega", e.speed_from_omega.value},
+                                               {"from_omega_measured_height", speed_measured_height},
                                                {"from_eq22", e.speed_from_eq22.value},
                                                {"theory_eq2", e.speed_theory_eq2}})},
        {"damping_time_eq3_s", e.damping_time_eq3},
@@ -171,7 +152,8 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
               (long long)facts.particles, e.bed_height.value, facts.bed.voidage);
   std::printf("  omega = %.1f rad/s, tau = %.5f s, P0 = %.1f Pa, Up0 = %.4f m/s\n", e.omega.value, e.damping_time.value,
               e.pressure_amplitude.value, e.velocity_amplitude.value);
-  std::printf("  speed of sound: from omega %.2f m/s, eq. 22 %.2f m/s, eq. 2 theory %.2f m/s\n", e.speed_from_omega.value,
+  std::printf("  speed of sound: from omega %.2f m/s (fitted h), %.2f m/s (measured h %.4f m), eq. 22 %.2f m/s, "
+              "eq. 2 theory %.2f m/s\n", e.speed_from_omega.value, speed_measured_height, facts.bed.height,
               e.speed_from_eq22.value, e.speed_theory_eq2);
   std::printf("  wall %.1f s, %.3e particle-steps/s\n", facts.wall_seconds, rate);
   // Plots, when an interpreter with matplotlib exists (scripts/find_python_with_matplotlib.sh says which).
