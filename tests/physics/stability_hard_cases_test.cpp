@@ -353,12 +353,11 @@ TEST_CASE("radius ratio 10: restitution and momentum of a head-on pair", "[stabi
 }
 
 TEST_CASE("two spheres whose overlap rounds to exactly 0 inside a frictional contact stay finite",
-          "[stability][hard][!mayfail]") {
+          "[stability][hard]") {
   // |d|^2 < (r_i + r_j)^2 (a contact) while r_i + r_j - sqrt(|d|^2) == 0 in floating point: the
   // Mindlin stiffness and dashpot and the Coulomb limit are then all 0, and the spring step's
   // slip reset (scale - 1) damping / stiffness is 0/0. Found with an exactly touching bcc
-  // lattice. [!mayfail] until tangential_spring_step (or the engine) handles a zero overlap;
-  // reported to the lead (docs/stability.md, known gaps).
+  // lattice; tangential_spring_step now resets the history to 0 there.
   const double rsum = 2 * radius;
   double s = rsum / std::sqrt(2.0);
   bool found = false;

@@ -65,7 +65,9 @@ FLUIDBED_ALWAYS_INLINE Real3 tangential_spring_step(const N& n, const Real3& vel
   const real ratio = force_limit / magnitude;
   const bool slides = ratio < real(1);
   const real scale = slides ? ratio : real(1);
-  const real reset = (scale - 1.0) * damping / (slides ? stiffness : real(1));
+  // A contact whose overlap rounds to 0 has k_t = eta_t = mu|F_n| = 0: it "slides" with s = 0,
+  // and the reset must give xi = 0, not 0/0 (tests/physics/stability_hard_cases_test.cpp).
+  const real reset = (scale - 1.0) * damping / (slides && stiffness > real(0) ? stiffness : real(1));
   Real3 out;
   for (int a = 0; a < 3; ++a) {
     xi[a] = slides ? scale * advanced[a] + reset * velocity[a] : advanced[a];
