@@ -101,6 +101,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     io::Progress progress(!opt.flag("quiet"), 5.0);
     scene::SoundWaveBed<> study(config);
+    // A run stopped by a run-time guard leaves gas_aborted.vtk / particles_aborted.vtk behind.
+    study.on_abort = [&](const scene::SoundWaveBed<>::Scene& s) { examples::write_snapshot(out, "aborted", s, study.grid()); };
     using Scene = scene::SoundWaveBed<>::Scene;
     const std::string restart = opt.string("restart");
     std::unique_ptr<Scene> scene;

@@ -217,7 +217,14 @@ class SoundWaveBed {
     // with u_inf = 0 the outlet would sit rho a U (~3 Pa) above ambient.
     outlet.far_field_velocity = config_.inlet_velocity();
     bc.set(fluid::Face::y_upper, fluid::RiemannOutlet(outlet));
+    // The run-time guard hands a failing scene to on_abort (e.g. a last snapshot) before it throws.
+    auto current = std::make_shared<const Scene*>(nullptr);
+    if (on_abort)
+      params.run_guard.before_abort = [current, hook = on_abort](const RunAborted&) {
+        if (*current) hook(**current);
+      };
     auto scene = std::make_unique<Scene>(store, table, domain_, grid_, bc, params);
+    *current = scene.get();
     scene->gas().set_hydrostatic(config_.ambient_pressure(), Vec3(0.0, domain_.upper[1], 0.0));
     return scene;
   }
@@ -313,6 +320,9 @@ class SoundWaveBed {
     return mass * standard_gravity * (1.0 - config_.gas_density / config_.material.density) /
            (domain_.length()[0] * domain_.length()[2]);
   }
+
+  // Called with the scene when a run-time guard stops a run (set before make_scene).
+  std::function<void(const Scene&)> on_abort;
 
   const SoundWaveConfig& config() const { return config_; }
   const search::Domain& domain() const { return domain_; }
