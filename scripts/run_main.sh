@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds fluidbed's main driver and runs the sound-wave bed at its small default (the `quick`
-# case: the paper's physics in a bed 2 cells wide with periodic sides). Extra arguments go to
+# case: case 1 height and physics in a column one cell wide with periodic sides, ~5 minutes on 2
+# cores). Extra arguments go to
 # the driver (see: build/examples/sound_wave_bed --help), e.g. `--case 1`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
