@@ -105,14 +105,7 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
     return false;
   }
   analysis::write_fit_json((out / "fit.json").string(), fit, pressure, velocity);
-  analysis::BedProperties props;
-  props.voidage = facts.bed.voidage;
-  props.minimum_fluidization_velocity = config.minimum_fluidization_velocity;
-  props.gas.gas_density = config.gas_density;
-  props.gas.gas_temperature = config.temperature;
-  props.gas.solid_density = config.material.density;
-  props.gas.gas_constant = config.gas_constant;
-  const analysis::SoundWaveEstimates e = analysis::estimate_sound_wave(fit, props);
+  const analysis::SoundWaveEstimates e = analysis::estimate_sound_wave(fit, scene::bed_properties(config, facts.bed.voidage));
 
   io::Json parameters = io::Json::object();
   for (const auto& kv : options.values()) parameters.set(kv.first, kv.second);

@@ -77,14 +77,7 @@ TEST_CASE("sound-wave quick case: speed of sound and impedance against eq. 2", "
   options.bottom = 0.0;
   options.height_guess = bed.height;
   const auto fit = analysis::fit_standing_wave(pressure, velocity, options);
-  analysis::BedProperties props;
-  props.voidage = bed.voidage;
-  props.minimum_fluidization_velocity = config.minimum_fluidization_velocity;
-  props.gas.gas_density = config.gas_density;
-  props.gas.gas_temperature = config.temperature;
-  props.gas.solid_density = config.material.density;
-  props.gas.gas_constant = config.gas_constant;
-  const auto e = analysis::estimate_sound_wave(fit, props);
+  const auto e = analysis::estimate_sound_wave(fit, scene::bed_properties(config, bed.voidage));
   const real from_omega = 2.0 * e.omega.value * bed.height / pi;
   INFO("h " << bed.height << " m, eps " << bed.voidage << ", omega " << e.omega.value << " rad/s, u_s " << from_omega
             << " m/s vs eq. 2 " << e.speed_theory_eq2 << " m/s, impedance ratio " << e.impedance_ratio);

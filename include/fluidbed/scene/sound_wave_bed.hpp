@@ -18,6 +18,7 @@
 #pragma once
 
 #include <fluidbed/analysis/probe_series.hpp>
+#include <fluidbed/analysis/sound_wave_summary.hpp>
 #include <fluidbed/drag/beetstra.hpp>
 #include <fluidbed/fluid/gas_solver.hpp>
 #include <fluidbed/io/progress.hpp>
@@ -157,6 +158,18 @@ inline void bed_probe_series(const SoundWaveProbes& probes, real bed_height, ana
   };
   fill(pressure, p_rows, probes.pressure);
   fill(velocity, u_rows, probes.particle_velocity);
+}
+
+// The analysis inputs (eq. 2, eq. 3) of a bed of this configuration at the given voidage.
+inline analysis::BedProperties bed_properties(const SoundWaveConfig& config, real voidage) {
+  analysis::BedProperties props;
+  props.voidage = voidage;
+  props.minimum_fluidization_velocity = config.minimum_fluidization_velocity;
+  props.gas.gas_density = config.gas_density;
+  props.gas.gas_temperature = config.temperature;
+  props.gas.solid_density = config.material.density;
+  props.gas.gas_constant = config.gas_constant;
+  return props;
 }
 
 template <class Recipe = SoundWaveRecipe>
