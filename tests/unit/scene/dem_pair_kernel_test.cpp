@@ -1,6 +1,8 @@
 // DemEngine's two pair kernels (Params::pair_kernel): the blocked kernel (contact test, contact
 // law across contacts, sums) gives the single-pass kernel's results, serial and with two
 // chunks, for a recipe with tangential history and torques and for a frictionless one.
+#include "jammed_block.hpp"
+
 #include <fluidbed/particles/packing.hpp>
 #include <fluidbed/scene/dem_engine.hpp>
 #include <fluidbed/scene/recipes.hpp>
@@ -23,32 +25,13 @@ struct Result {
 // contacts start, end and have their history carried across rebuilds.
 template <class Recipe>
 Result run(scene::PairKernel kernel, int threads) {
-  particles::PackingParams pack;
-  pack.upper = Vec3(1.5e-3, 6e-3, 1.5e-3);
-  pack.count = 3000;
-  pack.mean_diameter = 150e-6;
-  pack.diameter_half_width = 6.25e-6;
-  pack.lattice = particles::Lattice::simple_cubic;
-  pack.lattice_spacing = 156.25e-6;
-  const particles::Packing packing = particles::lattice_packing(pack);
-  particles::ParticleStore p;
-  p.resize(pack.count);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<real> speed(-0.05, 0.05);
-  for (Index i = 0; i < pack.count; ++i) {
-    p.set_sphere(i, packing.position.col(i), 1.05 * packing.radius(i), particles::paper_material().density);
-    p.velocity.col(i) = Vec3(speed(rng), speed(rng), speed(rng));
-  }
-  particles::MaterialTable table;
-  table.add(particles::paper_material());
-  search::Domain domain;
-  domain.upper = pack.upper;
+  test::JammedBlock block = test::jammed_block(3000, 6e-3, 11);
   typename scene::DemEngine<Recipe>::Params params;
   params.pair_kernel = kernel;
   params.threads = threads;
   params.skin = 3e-6;
   params.sort_every_rebuilds = 2;
-  scene::DemEngine<Recipe> engine(p, table, domain, params);
+  scene::DemEngine<Recipe> engine(block.particles, block.materials, block.domain, params);
   for (int n = 0; n < 80; ++n) engine.step();
   Result out;
   const auto& q = engine.particles();

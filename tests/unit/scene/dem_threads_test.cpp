@@ -1,5 +1,7 @@
 // DemEngine with OpenMP chunks (Params::threads): bit-identical run to run for a fixed thread
 // count, and equal to the serial run up to the round-off of re-associated force sums.
+#include "jammed_block.hpp"
+
 #include <fluidbed/particles/packing.hpp>
 #include <fluidbed/scene/dem_engine.hpp>
 #include <fluidbed/scene/recipes.hpp>
@@ -25,31 +27,12 @@ struct Run {
 
 template <class Recipe>
 Run<Recipe> run(int threads) {
-  particles::PackingParams pack;
-  pack.upper = Vec3(1.5e-3, 8e-3, 1.5e-3);
-  pack.count = 4000;
-  pack.mean_diameter = 150e-6;
-  pack.diameter_half_width = 6.25e-6;
-  pack.lattice = particles::Lattice::simple_cubic;
-  pack.lattice_spacing = 156.25e-6;
-  const particles::Packing packing = particles::lattice_packing(pack);
-  particles::ParticleStore p;
-  p.resize(pack.count);
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<real> speed(-0.05, 0.05);
-  for (Index i = 0; i < pack.count; ++i) {
-    p.set_sphere(i, packing.position.col(i), 1.05 * packing.radius(i), particles::paper_material().density);
-    p.velocity.col(i) = Vec3(speed(rng), speed(rng), speed(rng));
-  }
-  particles::MaterialTable table;
-  table.add(particles::paper_material());
-  search::Domain domain;
-  domain.upper = pack.upper;
+  test::JammedBlock block = test::jammed_block(4000, 8e-3, 7);
   typename scene::DemEngine<Recipe>::Params params;
   params.threads = threads;
   params.skin = 3e-6;  // rebuild (and every 2nd time reorder) often, so partitions are redone
   params.sort_every_rebuilds = 2;
-  scene::DemEngine<Recipe> engine(p, table, domain, params);
+  scene::DemEngine<Recipe> engine(block.particles, block.materials, block.domain, params);
   for (int n = 0; n < 80; ++n) engine.step();
   Run<Recipe> out;
   const auto& q = engine.particles();
