@@ -4,19 +4,12 @@
 # (no settle, no fluidize) and that of a run restarted from its settled bed (no settle).
 # Usage: scripts/check_restart_probes.sh PATH/TO/sound_wave_bed SCRATCH_DIR
 set -euo pipefail
-driver=$1
-scratch=$2
-rm -rf "$scratch"
-mkdir -p "$scratch"
-tiny=(--particles 1500 --cells-y 30 --ramp-time 0.0005 --fluidize-time 0.002 --record-time 0.001
-      --probe-every 5 --threads 1 --quiet)
-# Exit code 3 (the tiny bed's standing wave cannot be fitted) still writes probes.csv.
-run() { "$driver" "${tiny[@]}" "$@" || [ $? -eq 3 ]; }
-run --out "$scratch/straight"
+source "$(dirname "$0")/tiny_sound_wave_bed.sh"
+run_tiny --out "$scratch/straight"
 test -s "$scratch/straight/probes.csv"
 test -s "$scratch/straight/fluidized_checkpoint.bin"
-run --out "$scratch/from_fluidized" --restart "$scratch/straight/fluidized_checkpoint.bin"
-run --out "$scratch/from_settled" --restart "$scratch/straight/settled_state.bin"
+run_tiny --out "$scratch/from_fluidized" --restart "$scratch/straight/fluidized_checkpoint.bin"
+run_tiny --out "$scratch/from_settled" --restart "$scratch/straight/settled_state.bin"
 # A restart from the fluidized state must not settle or fluidize again.
 test ! -e "$scratch/from_fluidized/settled_state.bin"
 test ! -e "$scratch/from_fluidized/fluidized_checkpoint.bin"

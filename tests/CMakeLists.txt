@@ -83,7 +83,11 @@ if(FLUIDBED_BUILD_EXAMPLES)
   # A restarted run (from the settled bed and from the fluidized checkpoint) writes the same probes.
   add_test(NAME example_sound_wave_bed_restart
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_restart_probes.sh $<TARGET_FILE:sound_wave_bed> ${_smoke}/sound_wave_restart)
-  set_tests_properties(example_sound_wave_bed_restart PROPERTIES TIMEOUT 900)
+  # A run that goes unstable (dt above the limit, set-up guard switched off) stops with step,
+  # entity and quantity, exit 4, and leaves *_aborted.vtk; the same dt with the guard on is refused.
+  add_test(NAME example_sound_wave_bed_abort
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_run_abort.sh $<TARGET_FILE:sound_wave_bed> ${_smoke}/sound_wave_abort)
+  set_tests_properties(example_sound_wave_bed_restart example_sound_wave_bed_abort PROPERTIES TIMEOUT 900)
   set_tests_properties(example_rejects_unknown_option example_rejects_malformed_number example_rejects_out_of_range
                        PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(example_two_particle_collision example_table6_check example_gas_column_acoustics

@@ -47,8 +47,11 @@ int main(int argc, char** argv) {
   opt.add_real("record-time", 0.0, "s", "recording time after the release (0: the case's)", 0.0, 100.0);
   opt.add_int("voidage-every", 0, "rebuild the voidage every k steps (0: the case's; quick 10, cases 1-4 1)", 0, 1000);
   opt.add_real("steady-tolerance", 0.01, "-", "fluidized once 1 ms means of the pressure drop change less than this (0: full fluidize-time)", 0.0, 1.0);
+  opt.add_real("weight-tolerance", 0.05, "-", "fluidized only once the pressure drop carries at least (1 - this) x the bed's weight", 0.0, 1.0);
   opt.add_int("probe-every", 20, "steps between probe samples", 1, 1000000);
   opt.add_real("dt", 3.25e-7, "s", "time step", 1e-12, 1e-3);
+  opt.add_flag("unchecked-dt", "skip the set-up dt guards of the gas-on stages (contact/Rayleigh time, drag relaxation): "
+               "for stability experiments; the run-time guards still stop a run that goes unstable");
   opt.add_int("seed", 1, "random seed of the initial placement", 0);
   opt.add_real("settle-gravity-factor", 30.0, "-", "temporary gravity multiplier while settling (SPEC §14)", 1.0, 1000.0);
   opt.add_real("settle-restitution", 0.3, "-", "temporary restitution while settling", 1e-3, 1.0);
@@ -82,6 +85,7 @@ int main(int argc, char** argv) {
     config.lift = opt.real("lift");
     if (opt.integer("voidage-every") > 0) config.voidage_every = static_cast<int>(opt.integer("voidage-every"));
     config.steady_tolerance = opt.real("steady-tolerance");
+    config.weight_tolerance = opt.real("weight-tolerance");
     config.lift_gas = opt.string("lift-gas") == "keep-conserved" ? scene::LiftGas::keep_conserved : scene::LiftGas::keep_pressure;
     config.probe_every = static_cast<int>(opt.integer("probe-every"));
     config.dt = opt.real("dt");
@@ -89,6 +93,7 @@ int main(int argc, char** argv) {
     config.settle_gravity_factor = opt.real("settle-gravity-factor");
     config.settle_restitution = opt.real("settle-restitution");
     config.threads = static_cast<int>(opt.integer("threads"));
+    config.check_dt = !opt.flag("unchecked-dt");
     config.validate();
 #ifdef _OPENMP
     omp_set_num_threads(static_cast<int>(opt.integer("threads")));
@@ -101,11 +106,26 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     io::Progress progress(!opt.flag("quiet"), 5.0);
     scene::SoundWaveBed<> study(config);
-    // A run stopped by a run-time guard leaves gas_aborted.vtk / particles_aborted.vtk behind.
-    study.on_abort = [&](const scene::SoundWaveBed<>::Scene& s) { examples::write_snapshot(out, "aborted", s, study.grid()); };
     using Scene = scene::SoundWaveBed<>::Scene;
     const std::string restart = opt.string("restart");
     std::unique_ptr<Scene> scene;
+    scene::SoundWaveBed<>::FluidizeResult fluidized;  // filled by the fluidize stage (not on a restart after it)
+    bool have_fluidize_stage = false;
+    // A gas-on stage stopped by a run-time guard (DEM or coupled) leaves its last state behind
+    // as gas_aborted.vtk / particles_aborted.vtk before the error is reported.
+    auto run_guarded = [&](const auto& stage) {
+      try {
+        stage();
+      } catch (const RunAborted&) {
+        try {
+          examples::write_snapshot(out, "aborted", *scene, study.grid());
+          std::fprintf(stderr, "sound_wave_bed: last state written to %s/{gas,particles}_aborted.vtk\n", out.string().c_str());
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "sound_wave_bed: could not write the aborted snapshot: %s\n", e.what());
+        }
+        throw;
+      }
+    };
     if (!restart.empty() && scene::is_scene_checkpoint(restart)) {
       // The whole coupled state after the fluidize stage: no settle, no fluidize.
       scene = study.make_scene(scene::checkpoint_particles<Scene::Dem>(restart));
@@ -121,23 +141,32 @@ int main(int argc, char** argv) {
         settled = examples::load_particles(restart);
       }
       scene = study.make_scene(settled);
-      study.fluidize(*scene, progress);
+      run_guarded([&] { fluidized = study.fluidize(*scene, progress); });
+      have_fluidize_stage = true;
       scene::save_checkpoint(*scene, (out / "fluidized_checkpoint.bin").string(), "fluidized");
     }
     const scene::BedSummary bed = scene::summarize_bed(scene->particles(), study.domain());
     const real fluidized_drop = study.pressure_drop(*scene);
+    const real bed_weight = study.bed_weight_per_area(scene->particles());
+    const real fluidized_velocity = study.mean_velocity_y(scene->particles());
     examples::write_snapshot(out, "fluidized", *scene, study.grid());
     study.lift(*scene);
     const long long every = opt.integer("vtk-every");
-    const auto probes = study.record(*scene, progress, [&](const auto& s, long long step) {
-      if (every > 0 && step % every == 0) examples::write_snapshot(out, "record_" + std::to_string(step), s, study.grid());
+    scene::SoundWaveProbes probes;
+    run_guarded([&] {
+      probes = study.record(*scene, progress, [&](const auto& s, long long step) {
+        if (every > 0 && step % every == 0) examples::write_snapshot(out, "record_" + std::to_string(step), s, study.grid());
+      });
     });
     examples::write_snapshot(out, "final", *scene, study.grid());
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    examples::RunFacts facts{bed, fluidized_drop, study.bed_weight_per_area(scene->particles()), wall,
-                             scene->step_count(), static_cast<Index>(scene->particles().size())};
+    examples::RunFacts facts{bed, fluidized_drop, bed_weight, fluidized_velocity, have_fluidize_stage, fluidized.time,
+                             fluidized.steady, wall, scene->step_count(), static_cast<Index>(scene->particles().size())};
     return examples::report(out, config, probes, facts, opt) ? 0 : 3;
-  } catch (const std::exception& e) {
+  } catch (const RunAborted& e) {  // the run went unstable: exit 4
+    std::fprintf(stderr, "sound_wave_bed: %s\n", e.what());
+    return 4;
+  } catch (const std::exception& e) {  // bad input or an unusable file: exit 2
     std::fprintf(stderr, "sound_wave_bed: %s\n", e.what());
     return 2;
   }

@@ -67,10 +67,27 @@ struct RunFacts {
   scene::BedSummary bed;        // fluidized bed before the lift
   real pressure_drop = 0.0;     // [Pa] bottom - top row before the lift
   real bed_weight = 0.0;        // [Pa] buoyant weight per area
+  real mean_velocity_y = 0.0;   // [m/s] mass-weighted mean particle vertical velocity before the lift
+  bool fluidize_ran = false;    // false on a restart from the fluidized checkpoint
+  real fluidize_time = 0.0;     // [s] gas-on time of the fluidize stage
+  bool fluidize_steady = false; // the stage's criterion was met before fluidize_time
   double wall_seconds = 0.0;
   long long steps = 0;          // coupled steps (fluidize + record)
   Index particles = 0;
 };
+
+// The state before the lift: does the gas carry the bed (SPEC §11), and is the bed at rest?
+inline io::Json fluidized_json(const RunFacts& facts) {
+  io::Json j = io::Json::object({{"pressure_drop_Pa", facts.pressure_drop},
+                                 {"bed_weight_per_area_Pa", facts.bed_weight},
+                                 {"pressure_drop_over_weight", facts.pressure_drop / facts.bed_weight},
+                                 {"mean_particle_velocity_y_m_s", facts.mean_velocity_y}});
+  if (facts.fluidize_ran) {
+    j.set("time_s", facts.fluidize_time);
+    j.set("steady", facts.fluidize_steady);
+  }
+  return j;
+}
 
 // Returns false (after writing probes.csv and a summary with "fit_error") when the probes
 // cannot be fitted, e.g. a bed too short or a recording too brief.
@@ -97,6 +114,7 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
                                      {"particles", (long long)facts.particles},
                                      {"bed_height_measured_m", facts.bed.height},
                                      {"voidage", facts.bed.voidage},
+                                     {"fluidized", fluidized_json(facts)},
                                      {"fit_error", std::string(e.what())},
                                      {"steps", facts.steps},
                                      {"wall_seconds", facts.wall_seconds}}));
@@ -113,6 +131,9 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
   // The paper's u_s = 2 omega h / pi uses the bed's geometric height; the fit's h (where the
   // pressure mode's node sits) is lower when the top of the bed is loose. Both are reported.
   const real speed_measured_height = 2.0 * e.omega.value * facts.bed.height / pi;
+  // SPEC §12.3's reference: the linear two-phase theory at the bed's voidage and height.
+  const auto theory_measured = scene::linear_theory_mode(config, facts.bed.voidage, facts.bed.height);
+  const auto theory_fitted = scene::linear_theory_mode(config, facts.bed.voidage, e.bed_height.value);
   io::Json summary = io::Json::object(
       {{"case", config.case_name},
        {"particles", (long long)facts.particles},
@@ -127,12 +148,16 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
                                                {"from_omega_measured_height", speed_measured_height},
                                                {"from_eq22", e.speed_from_eq22.value},
                                                {"theory_eq2", e.speed_theory_eq2}})},
+       {"linear_theory", io::Json::object({{"omega_rad_s", theory_measured.omega},
+                                            {"damping_time_s", theory_measured.damping_time},
+                                            {"omega_at_fitted_height_rad_s", theory_fitted.omega}})},
        {"damping_time_eq3_s", e.damping_time_eq3},
        {"particle_viscosity_Pa_s", io::Json::object({{"eq23_printed", e.viscosity_printed.value},
                                                      {"corrected", e.viscosity_corrected.value}})},
        {"impedance_ratio", e.impedance_ratio},
        {"fluidized_pressure_drop_Pa", facts.pressure_drop},
        {"bed_weight_per_area_Pa", facts.bed_weight},
+       {"fluidized", fluidized_json(facts)},
        {"fit_converged", fit.joint_converged},
        {"estimates", analysis::to_json(e)},
        {"steps", facts.steps},
@@ -148,6 +173,14 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
   std::printf("  speed of sound: from omega %.2f m/s (fitted h), %.2f m/s (measured h %.4f m), eq. 22 %.2f m/s, "
               "eq. 2 theory %.2f m/s\n", e.speed_from_omega.value, speed_measured_height, facts.bed.height,
               e.speed_from_eq22.value, e.speed_theory_eq2);
+  std::printf("  linear theory (SPEC 12.3) at eps %.4f: omega %.1f rad/s (measured h), %.1f rad/s (fitted h)\n",
+              facts.bed.voidage, theory_measured.omega, theory_fitted.omega);
+  std::printf("  fluidized: dp/W = %.3f, mean particle v_y %.2e m/s", facts.pressure_drop / facts.bed_weight,
+              facts.mean_velocity_y);
+  if (facts.fluidize_ran)
+    std::printf(", %s after %.4f s%s", facts.fluidize_steady ? "steady" : "NOT steady", facts.fluidize_time,
+                facts.fluidize_steady ? "" : " (fluidize-time reached)");
+  std::printf("\n");
   std::printf("  wall %.1f s, %.3e particle-steps/s\n", facts.wall_seconds, rate);
   // Plots, when an interpreter with matplotlib exists (scripts/find_python_with_matplotlib.sh says which).
   const std::string source = FLUIDBED_EXAMPLE_SOURCE_DIR;

@@ -30,7 +30,12 @@ TEST_CASE("sound-wave pipeline on a tiny bed: fluidized pressure drop, lift dist
   const particles::ParticleStore settled = study.settle(quiet);
   auto scene = study.make_scene(settled);
   const real gas_mass_0 = scene->gas().total_mass();
-  study.fluidize(*scene, quiet);
+  const auto fluidized = study.fluidize(*scene, quiet);
+  // steady_tolerance 0: the stage runs its full time and reports the last window's mean.
+  CHECK(fluidized.time == Approx(config.fluidize_time).margin(config.dt));  // whole steps of dt
+  CHECK_FALSE(fluidized.steady);
+  CHECK(fluidized.weight_ratio == Approx(1.0).epsilon(0.05));
+  CHECK(std::abs(fluidized.mean_velocity_y) < 0.01);  // the fluidized bed is at rest (cf. free fall 0.05 m/s after 5 ms)
   // Above U_mf the bed's pressure drop carries its buoyant weight (SPEC §11). Gas and particle
   // pressure forces telescope (tests/physics/pressure_partition_test.cpp); measured -2.3 % here
   // (7 rows; -5 % before that fix): the bed's bottom row on the inlet face and the 5 ms window.

@@ -201,19 +201,30 @@ class GasSolver {
     }
     return dt_for(cfl, std::sqrt(speed2) + a_, rho_min);
   }
-  // Throws InvalidParameter when one integration step of dt exceeds the stability limit for the
-  // state of the last compute_rates().
+  // Checks one integration step of dt against the stability limit for the state of the last
+  // compute_rates(). Before the first step a violation is bad input (InvalidParameter on dt); once
+  // running, it means the gas sped up beyond what dt resolves (RunAborted naming the fastest cell).
   void check_time_step(real dt) const {
     require_positive("dt", dt);
     const real limit = dt_for(cfl_limit(), max_speed_, min_density_);
-    if (dt > limit) {
-      std::ostringstream why;
-      why.precision(6);
-      why << "(0, " << limit << "] s, the " << time_scheme_name(params_.time_scheme) << " stability limit of "
-          << Flux::name << " with " << Reconstruction::name << ": (|u|+a) dt sum(1/dx) <= " << cfl_limit()
-          << " at max(|u|+a) = " << max_speed_ << " m/s (a larger dt needs Params::substeps or SSP-RK3)";
-      throw InvalidParameter("dt", dt, why.str());
-    }
+    if (dt <= limit) return;
+    std::ostringstream why;
+    why.precision(6);
+    why << "the " << time_scheme_name(params_.time_scheme) << " stability limit of " << Flux::name << " with "
+        << Reconstruction::name << ": (|u|+a) dt sum(1/dx) <= " << cfl_limit() << " at max(|u|+a) = " << max_speed_
+        << " m/s";
+    std::ostringstream bound;
+    bound.precision(6);
+    bound << limit;
+    if (step_ == 0)
+      throw InvalidParameter("dt", dt, "(0, " + bound.str() + "] s, " + why.str() + " (a larger dt needs Params::substeps or SSP-RK3)");
+    Index fastest = 0;
+    for (Index c = 1; c < grid_.cell_count(); ++c)
+      if (velocity(c).squaredNorm() > velocity(fastest).squaredNorm()) fastest = c;
+    std::ostringstream detail;
+    detail.precision(6);
+    detail << "dt = " << dt << " s exceeds " << limit << " s, " << why.str();
+    throw RunAborted(step_, cell_name(fastest), "gas speed [m/s]", velocity(fastest).norm(), detail.str());
   }
   // One step of dt: Params::substeps integration steps of rates, dt check, AB3 (or SSP-RK3,
   // Params::time_scheme) advance, boundary states and state checks. step_count() counts the

@@ -17,6 +17,7 @@
 // would be cheaper but is overdamped (eq. 3: tau ~ 1/omega^2 ~ h^2; at h = 11 mm tau omega < 1). Tested in tests/physics/sound_wave_pipeline_test.cpp.
 #pragma once
 
+#include <fluidbed/analysis/linear_wave_theory.hpp>
 #include <fluidbed/analysis/probe_series.hpp>
 #include <fluidbed/analysis/sound_wave_summary.hpp>
 #include <fluidbed/drag/beetstra.hpp>
@@ -62,6 +63,8 @@ struct SoundWaveConfig {
   real steady_window = 1e-3;            // [s] the pressure drop is averaged over windows this long;
   real steady_tolerance = 0.01;         // fluidized once two consecutive window means after the ramp
                                         // differ by less than this fraction (0: always fluidize_time)
+  real weight_tolerance = 0.05;         // ... and the mean carries at least (1 - this) x the bed's
+                                        // buoyant weight per area (SPEC §11: fluidized means dp = W)
   real lift = 1.5e-3;                   // [m]
   LiftGas lift_gas = LiftGas::keep_conserved;  // what the gas keeps across the lift (see above)
   real record_time = 0.02;              // [s] after the release
@@ -70,6 +73,8 @@ struct SoundWaveConfig {
   real dt = 3.25e-7;                    // [s]
   std::uint64_t seed = 1;
   real settle_gravity_factor = 30.0, settle_restitution = 0.3;
+  bool check_dt = true;                 // false: skip the set-up dt guards of the coupled scene
+                                        // (contact/Rayleigh time, drag relaxation; experiments only)
   int threads = 1;                      // OpenMP chunks of the DEM force loops (0: all available)
 
   real ambient_pressure() const { return gas_density * gas_constant * temperature; }
@@ -118,6 +123,7 @@ struct SoundWaveConfig {
     require_in_range("fluidize_time", fluidize_time, ramp_time, 100.0);
     require_positive("steady_window", steady_window);
     require_in_range("steady_tolerance", steady_tolerance, 0.0, 1.0);
+    require_in_range("weight_tolerance", weight_tolerance, 0.0, 1.0);
     require_in_range("lift", lift, 0.0, 0.5 * real(cells_y) * cell_dy);
     require_positive("record_time", record_time);
     require_in_range("probe_every", probe_every, 1, 1000000);
@@ -172,6 +178,24 @@ inline analysis::BedProperties bed_properties(const SoundWaveConfig& config, rea
   return props;
 }
 
+// Linear theory's quarter-wave mode (analysis/linear_wave_theory.hpp, SPEC §12.3) of a bed of
+// this configuration at the given voidage and height [m]: the drag coefficient is the recipe's
+// law at the superficial Reynolds number of the inlet velocity, beta = (mu/d^2) 18 eps (1-eps) F.
+template <class DragLaw = typename SoundWaveRecipe::drag_law>
+analysis::LinearBedModel::Mode linear_theory_mode(const SoundWaveConfig& config, real voidage, real height) {
+  require_positive("height", height);
+  analysis::LinearBedModel::Params p;
+  p.voidage = voidage;
+  p.gas_density = config.gas_density;
+  p.gas_temperature = config.temperature;
+  p.gas_constant = config.gas_constant;
+  p.particle_density = config.material.density;
+  const real d = config.mean_diameter;
+  const real reynolds = config.gas_density * d * config.inlet_velocity() / config.viscosity;
+  p.drag_coefficient = config.viscosity / (d * d) * DragLaw{}.dimensionless_beta(voidage, reynolds);
+  return analysis::LinearBedModel(p).mode(pi / (2.0 * height));
+}
+
 template <class Recipe = SoundWaveRecipe>
 class SoundWaveBed {
  public:
@@ -209,6 +233,8 @@ class SoundWaveBed {
     typename Scene::Params params;
     params.dem.dt = config_.dt;
     params.dem.threads = config_.threads;
+    params.dem.dt_guard.enabled = config_.check_dt;
+    params.drag_dt_guard.enabled = config_.check_dt;
     params.voidage_every = config_.voidage_every;
     params.gas.eos.temperature = config_.temperature;
     params.gas.eos.gas_constant = config_.gas_constant;
@@ -230,25 +256,23 @@ class SoundWaveBed {
     // with u_inf = 0 the outlet would sit rho a U (~3 Pa) above ambient.
     outlet.far_field_velocity = config_.inlet_velocity();
     bc.set(fluid::Face::y_upper, fluid::RiemannOutlet(outlet));
-    // The run-time guard hands a failing scene to on_abort (e.g. a last snapshot) before it throws.
-    auto current = std::make_shared<const Scene*>(nullptr);
-    if (on_abort)
-      params.run_guard.before_abort = [current, hook = on_abort](const RunAborted&) {
-        if (*current) hook(**current);
-      };
     auto scene = std::make_unique<Scene>(store, table, domain_, grid_, bc, params);
-    *current = scene.get();
     scene->gas().set_hydrostatic(config_.ambient_pressure(), Vec3(0.0, domain_.upper[1], 0.0));
     return scene;
   }
 
-  // Stage 2: gas on, the inlet ramped (eq. 14) and held, until the pressure drop is steady: the
-  // means over two consecutive `steady_window`s after the ramp differ by less than
-  // steady_tolerance (relative), or fluidize_time has passed. Returns what was reached.
+  // Stage 2: gas on, the inlet ramped (eq. 14) and held, until the bed is fluidized: the means of
+  // the pressure drop over two consecutive `steady_window`s after the ramp differ by less than
+  // steady_tolerance (relative) and carry the bed's weight within weight_tolerance, or
+  // fluidize_time has passed. A bed packed denser than the fluidized voidage carries its weight
+  // (dp > W) but expands at the drag-limited rate of mm/s, far slower than any affordable run:
+  // `mean_velocity_y` reports it. Returns what was reached.
   struct FluidizeResult {
     real time = 0.0;            // [s] gas-on time used
     real pressure_drop = 0.0;   // [Pa] mean over the last window
+    real weight_ratio = 0.0;    // [-] pressure_drop / bed_weight_per_area
     real last_change = 0.0;     // [-] relative change between the last two windows
+    real mean_velocity_y = 0.0; // [m s^-1] mass-weighted mean particle vertical velocity at the end
     bool steady = false;
   };
   FluidizeResult fluidize(Scene& scene, io::Progress& progress) const {
@@ -258,6 +282,7 @@ class SoundWaveBed {
     const long long window = std::max<long long>(1, std::llround(config_.steady_window / config_.dt));
     const long long ramp_steps = static_cast<long long>(std::ceil(config_.ramp_time / config_.dt));
     FluidizeResult out;
+    const real weight = bed_weight_per_area(scene.particles());
     real sum = 0.0, previous = std::nan("");
     long long s = 0;
     for (; s < steps; ++s) {
@@ -267,9 +292,11 @@ class SoundWaveBed {
         const real mean = sum / real(window);
         sum = 0.0;
         out.pressure_drop = mean;
+        out.weight_ratio = mean / weight;
         if (s + 1 > ramp_steps + window && std::isfinite(previous)) {
           out.last_change = std::abs(mean - previous) / std::max(std::abs(mean), std::abs(previous));
-          if (config_.steady_tolerance > 0.0 && out.last_change < config_.steady_tolerance) {
+          if (config_.steady_tolerance > 0.0 && out.last_change < config_.steady_tolerance &&
+              out.weight_ratio >= 1.0 - config_.weight_tolerance) {
             out.steady = true;
             ++s;
             break;
@@ -280,7 +307,17 @@ class SoundWaveBed {
       if (s % 200 == 0) progress.update(real(s + 1) * config_.dt, 200, "bottom pressure drop " + std::to_string(pressure_drop(scene)) + " Pa");
     }
     out.time = real(s) * config_.dt;
+    out.mean_velocity_y = mean_velocity_y(scene.particles());
     return out;
+  }
+  // Mass-weighted mean vertical particle velocity [m s^-1] (zero for a bed at rest).
+  static real mean_velocity_y(const particles::ParticleStore& p) {
+    real momentum = 0.0, mass = 0.0;
+    for (Index i = 0; i < p.size(); ++i) {
+      momentum += p.mass(i) * p.velocity(1, i);
+      mass += p.mass(i);
+    }
+    return mass > 0.0 ? momentum / mass : 0.0;
   }
 
   // Stage 3: raise every particle by `lift`; the gas keeps its pressure and velocity per cell
@@ -333,9 +370,6 @@ class SoundWaveBed {
     return mass * standard_gravity * (1.0 - config_.gas_density / config_.material.density) /
            (domain_.length()[0] * domain_.length()[2]);
   }
-
-  // Called with the scene when a run-time guard stops a run (set before make_scene).
-  std::function<void(const Scene&)> on_abort;
 
   const SoundWaveConfig& config() const { return config_; }
   const search::Domain& domain() const { return domain_; }

@@ -95,6 +95,26 @@ TEST_CASE("a negative density or NaN stops the run with step, cell and quantity"
   CHECK_THROWS_WITH(gas.step(dt), Contains("gas cell (3,7,0)") && Contains("gas momentum y"));
 }
 
+TEST_CASE("gas that speeds up beyond the step's stability limit stops the run at the fastest cell", "[fluid][solver][abort]") {
+  GasSolver<> gas(paper_grid(), closed());
+  gas.set_uniform(1.13);
+  const double dt = 0.9 * gas.max_stable_dt(gas.cfl_limit());
+  gas.step(dt);
+  gas.step(dt);
+  // A jet of 300 m/s in one cell: (|u| + a) almost doubles, so the same dt is now ~1.8x the limit.
+  const Index c = gas.grid().linear(2, 5, 0), C = gas.grid().cell_count();
+  gas.conserved()[C + c] = gas.conserved()[c] * 300.0;
+  try {
+    gas.step(dt);
+    FAIL("no exception");
+  } catch (const RunAborted& e) {
+    CHECK(e.step() == 2);
+    CHECK(e.entity() == "gas cell (2,5,0)");
+    CHECK(e.quantity() == "gas speed [m/s]");
+    CHECK_THAT(e.what(), Contains("exceeds") && Contains("stability limit"));
+  }
+}
+
 TEST_CASE("accessors return the primitive state of the conserved block", "[fluid][solver]") {
   GasSolver<> gas(paper_grid(4), closed());
   ArrayX eps = ArrayX::Constant(gas.grid().cell_count(), 0.5);

@@ -373,9 +373,11 @@ TEST_CASE("SoundWaveConfig validate accepts exactly its documented ranges under 
       {"settle_gravity_factor", [&](double v) { c.settle_gravity_factor = v; },
        [&] { return within(c.settle_gravity_factor, 1.0, 1000.0); }},
       {"settle_restitution", [&](double v) { c.settle_restitution = v; },
-       [&] { return std::isfinite(c.settle_restitution) && c.settle_restitution > 0.0 && c.settle_restitution <= 1.0; }}};
+       [&] { return std::isfinite(c.settle_restitution) && c.settle_restitution > 0.0 && c.settle_restitution <= 1.0; }},
+      {"steady_tolerance", [&](double v) { c.steady_tolerance = v; }, [&] { return within(c.steady_tolerance, 0.0, 1.0); }},
+      {"weight_tolerance", [&](double v) { c.weight_tolerance = v; }, [&] { return within(c.weight_tolerance, 0.0, 1.0); }}};
   std::vector<double> typical = {17967, 2, 208, 0.45e-3, 0.6e-3, 1.25e-3, 150e-6, 6.25e-6, 1.13, 298.0, 287.0, 1.8e-5,
-                                 0.0085, 1.1, 0.004, 0.02, 1.5e-3, 0.03, 20, 3.25e-7, 30.0, 0.3};
+                                 0.0085, 1.1, 0.004, 0.02, 1.5e-3, 0.03, 20, 3.25e-7, 30.0, 0.3, 0.01, 0.05};
   for (auto& f : material_fields(c.material, "material")) fields.push_back(f);
   typical.insert(typical.end(), material_typical.begin(), material_typical.end());
   fuzz_struct("SoundWaveConfig", rng, 6000, [&] { c = scene::SoundWaveConfig{}; }, fields, typical, [&] { c.validate(); });
