@@ -13,10 +13,13 @@
 
 #include <fluidbed/scene/settle.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <string>
 #include <utility>
 
 #ifdef _OPENMP
@@ -31,6 +34,16 @@ double process_cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// A field of /proc/self/status in KiB ("VmRSS", "VmHWM": the peak), 0 where unavailable.
+long status_kib(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string key = std::string(field) + ":";
+  while (std::getline(in, line))
+    if (line.compare(0, key.size(), key) == 0) return std::atol(line.c_str() + key.size());
+  return 0;
 }
 
 template <class Recipe>
@@ -50,11 +63,19 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   scene::DemEngine<Recipe> engine(std::move(input), table, domain, params);
   const particles::ParticleStore& store = engine.particles();
   const long long warmup = opt.integer("warmup"), steps = opt.integer("steps");
-  for (long long s = 0; s < warmup; ++s) engine.step();
+  const long rss_built = status_kib("VmRSS"), peak_built = status_kib("VmHWM");
+  const long long rebuild_every = opt.integer("rebuild_every");
+  auto step = [&](long long s) {
+    if (rebuild_every > 0 && s > 0 && s % rebuild_every == 0) engine.invalidate_lists();
+    engine.step();
+  };
+  if (warmup > 0) step(0);  // the first list build
+  const long rss_first = status_kib("VmRSS"), peak_first = status_kib("VmHWM");
+  for (long long s = 1; s < warmup; ++s) step(s);
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_seconds();
   const Index rebuilds0 = engine.list_rebuilds();
-  for (long long s = 0; s < steps; ++s) engine.step();
+  for (long long s = 0; s < steps; ++s) step(warmup + s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_seconds = process_cpu_seconds() - cpu0;
   const double rate = double(store.size()) * double(steps) / seconds;
@@ -67,6 +88,11 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
               (long long)store.size(), steps, threads, seconds, cpu_seconds, rate, cpu_rate, contacts, pair_contacts,
               (long long)(engine.list_rebuilds() - rebuilds0),
               double(engine.broad_phase().pair_count()) / double(std::max<Index>(1, store.size())));
+  const long rss_end = status_kib("VmRSS"), peak_end = status_kib("VmHWM");
+  std::printf("memory [KiB]: after construction RSS %ld (peak %ld), after the warm-up's first step %ld (peak %ld), at the end %ld "
+              "(peak %ld, %.0f B/particle)\n",
+              rss_built, peak_built, rss_first, peak_first, rss_end, peak_end,
+              1024.0 * double(peak_end) / double(std::max<Index>(1, store.size())));
   if (!opt.string("output").empty()) {
     io::ParticleStateFile out;
     out.lower = domain.lower;
@@ -77,9 +103,10 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   }
   std::printf("{\"bench\": \"dem_throughput\", \"recipe\": \"%s\", \"particles\": %lld, \"steps\": %lld, \"threads\": %d, "
               "\"wall_seconds\": %.6f, \"particle_steps_per_second\": %.6e, \"cpu_seconds\": %.6f, "
-              "\"particle_steps_per_cpu_second\": %.6e, \"contacts_per_particle\": %.4f, \"pair_contacts_per_particle\": %.4f}\n",
+              "\"particle_steps_per_cpu_second\": %.6e, \"contacts_per_particle\": %.4f, \"pair_contacts_per_particle\": %.4f, "
+              "\"peak_rss_kib\": %ld}\n",
               opt.string("recipe").c_str(), (long long)store.size(), steps, threads, seconds, rate, cpu_seconds, cpu_rate,
-              contacts, pair_contacts);
+              contacts, pair_contacts, peak_end);
   return 0;
 }
 
@@ -126,6 +153,7 @@ int main(int argc, char** argv) {
   opt.add_int("seed", 1, "packing seed", 0);
   opt.add_int("sort_every", 10, "reorder particles by cell every k list rebuilds (0: never)", 0);
   opt.add_string("output", "", "write the final particle state here (empty: no)");
+  opt.add_int("rebuild_every", 0, "force a list rebuild every k steps (0: only when the skin rule asks)", 0);
   opt.add_int("relax", 0, "settle an --input bed first (1 g, builder's low restitution; 0: no), then cache it in --state", 0, 1);
   opt.add_string("recipe", "paper", "contact model", {"paper", "frictionless"});
   opt.add_string("pair_kernel", "automatic", "pair-force kernel (automatic: blocked under -fno-math-errno)",

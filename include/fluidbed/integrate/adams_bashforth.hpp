@@ -119,6 +119,40 @@ class AdamsBashforth {
     advance_impl<Components>(y, rate, scale, dt);
   }
 
+  // The same advance split for callers that fuse several blocks into one pass over their
+  // entities, or cut it into thread ranges (MultistepMotion::after_forces_fused): begin_pass()
+  // checks dt and names the rates in use, Pass::increment() gives dt-free sum_k b_k f_{n-k} of
+  // one element and stores f_n (any element order, any thread), end_pass() rotates the ring.
+  // Bit-identical to advance().
+  struct Pass {
+    int used = 1;                       // order of the step (the AB1 -> AB<Order> ramp)
+    std::array<const real*, Order> f{};  // f[k] = f_{n-k}, k = 1 .. used - 1
+    real* store = nullptr;              // where f_n goes (may be f[Order - 1]: read first)
+    template <int Used>
+    real increment(Index i, real r) const {
+      constexpr auto b = AdamsBashforthCoefficients<Used>::b;
+      real sum = 0.0;
+      sum += b[0] * r;
+      for (int k = 1; k < Used; ++k) sum += b[k] * f[k][i];
+      if constexpr (slots > 0) store[i] = r;
+      return sum;
+    }
+  };
+  Pass begin_pass(real dt) {
+    check_dt(dt);
+    Pass p;
+    p.used = depth_ + 1;
+    for (int k = 1; k < p.used; ++k) p.f[static_cast<std::size_t>(k)] = slot_ptr(past_slot(k));
+    p.store = slots > 0 ? slot_ptr(head_) : nullptr;
+    return p;
+  }
+  void end_pass() {
+    if constexpr (slots > 0) {
+      head_ = (head_ + 1) % slots;
+      if (depth_ < slots) ++depth_;
+    }
+  }
+
   // Reorders the stored rates when the entities they belong to are reordered: entity e of
   // the new order is entity new_to_old[e] of the old one, each with `components` values.
   void permute(const std::vector<Index>& new_to_old, int components) {
@@ -158,26 +192,22 @@ class AdamsBashforth {
   // Components == 0: the rate as given; else rate[i] * scale[i / Components].
   template <int Components>
   void advance_impl(real* y, const real* rate, const real* scale, real dt) {
-    check_dt(dt);
-    const int used = depth_ + 1;  // methods of order `used` during the ramp
-    switch (used) {
+    const Pass pass = begin_pass(dt);
+    switch (pass.used) {
       case 1:
-        apply<1, Components>(y, rate, scale, dt);
+        apply<1, Components>(pass, y, rate, scale, dt);
         break;
       case 2:
-        if constexpr (Order >= 2) apply<2, Components>(y, rate, scale, dt);
+        if constexpr (Order >= 2) apply<2, Components>(pass, y, rate, scale, dt);
         break;
       case 3:
-        if constexpr (Order >= 3) apply<3, Components>(y, rate, scale, dt);
+        if constexpr (Order >= 3) apply<3, Components>(pass, y, rate, scale, dt);
         break;
       default:
-        if constexpr (Order >= 4) apply<4, Components>(y, rate, scale, dt);
+        if constexpr (Order >= 4) apply<4, Components>(pass, y, rate, scale, dt);
         break;
     }
-    if constexpr (slots > 0) {
-      head_ = (head_ + 1) % slots;
-      if (depth_ < slots) ++depth_;
-    }
+    end_pass();
   }
 
   real* slot_ptr(int slot) { return history_.data() + static_cast<std::size_t>(slot) * size_; }
@@ -187,12 +217,12 @@ class AdamsBashforth {
   // One pass: y += dt sum_k b_k f_{n-k}, then f_n overwrites the oldest slot (slot head_,
   // read first when Used - 1 == slots). The sum keeps the order 0 + b_0 f_n + b_1 f_{n-1} + ...
   template <int Used, int Components>
-  void apply(real* __restrict y, const real* __restrict rate, const real* __restrict scale, real dt) {
+  void apply(const Pass& pass, real* __restrict y, const real* __restrict rate, const real* __restrict scale, real dt) {
     constexpr auto b = AdamsBashforthCoefficients<Used>::b;
     std::array<const real*, Used> f{};
-    for (int k = 1; k < Used; ++k) f[k] = slot_ptr(past_slot(k));
-    real* store = slots > 0 ? slot_ptr(head_) : nullptr;  // may be f[slots]: read, then written
-    auto one = [&](Index i, real r) {
+    for (int k = 1; k < Used; ++k) f[k] = pass.f[static_cast<std::size_t>(k)];
+    real* store = pass.store;  // may be f[slots]: read, then written
+    auto one = [&](Index i, real r) {  // the arithmetic of Pass::increment
       real increment = 0.0;
       increment += b[0] * r;
       for (int k = 1; k < Used; ++k) increment += b[k] * f[k][i];
@@ -207,6 +237,7 @@ class AdamsBashforth {
         for (int c = 0; c < Components; ++c) one(Components * e + c, rate[Components * e + c] * scale[e]);
     }
     (void)scale;
+    (void)store;
   }
   void check_dt(real dt) {
     require_positive("dt", dt);

@@ -52,6 +52,39 @@ class MultistepMotion {
   void spin_after_forces_scaled(real* w, const real* torque, const real* inverse_inertia, Index, real dt) {
     spin_.template advance_scaled<3>(w, torque, inverse_inertia, dt);
   }
+  // after_forces_scaled and spin_after_forces_scaled in one pass over the particles (w, torque,
+  // inverse_inertia null: no spin), cut into `threads` OpenMP ranges; per value the same
+  // arithmetic, so the same bits for any `threads`. `values` = 3N.
+  void after_forces_fused(real* x, real* v, const real* force, const real* inverse_mass, real* w, const real* torque,
+                          const real* inverse_inertia, Index values, real dt, int threads) {
+    const bool spin = w != nullptr;
+    if (position_.history_depth() != velocity_.history_depth() ||
+        (spin && spin_.history_depth() != position_.history_depth())) {  // seeded apart: one block at a time
+      after_forces_scaled(x, v, force, inverse_mass, values, dt);
+      if (spin) spin_after_forces_scaled(w, torque, inverse_inertia, values, dt);
+      return;
+    }
+    using Pass = typename AdamsBashforth<Order>::Pass;
+    const Pass px = position_.begin_pass(dt), pv = velocity_.begin_pass(dt);
+    const Pass pw = spin ? spin_.begin_pass(dt) : Pass{};
+    switch (px.used) {
+      case 1:
+        fused<1>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
+        break;
+      case 2:
+        if constexpr (Order >= 2) fused<2>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
+        break;
+      case 3:
+        if constexpr (Order >= 3) fused<3>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
+        break;
+      default:
+        if constexpr (Order >= 4) fused<4>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
+        break;
+    }
+    position_.end_pass();
+    velocity_.end_pass();
+    if (spin) spin_.end_pass();
+  }
   // First-order block (angular velocity from angular acceleration), same scheme.
   void spin_before_forces(real*, const real*, Index, real) {}
   void spin_after_forces(real* w, const real* alpha, Index, real dt) { spin_.advance(w, alpha, dt); }
@@ -81,6 +114,33 @@ class MultistepMotion {
   }
 
  private:
+  template <int Used>
+  static void fused(const typename AdamsBashforth<Order>::Pass& px, const typename AdamsBashforth<Order>::Pass& pv,
+                    const typename AdamsBashforth<Order>::Pass& pw, real* __restrict x, real* __restrict v,
+                    const real* __restrict force, const real* __restrict inverse_mass, real* __restrict w,
+                    const real* __restrict torque, const real* __restrict inverse_inertia, Index values, real dt,
+                    int threads) {
+    const Index n = values / 3;
+    const bool spin = w != nullptr;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+#else
+    (void)threads;
+#endif
+    for (Index e = 0; e < n; ++e) {
+      for (int c = 0; c < 3; ++c) {
+        const Index i = 3 * e + c;
+        x[i] += dt * px.template increment<Used>(i, v[i]);  // v_n: before the velocity update
+        v[i] += dt * pv.template increment<Used>(i, force[i] * inverse_mass[e]);
+      }
+      if (spin)
+        for (int c = 0; c < 3; ++c) {
+          const Index i = 3 * e + c;
+          w[i] += dt * pw.template increment<Used>(i, torque[i] * inverse_inertia[e]);
+        }
+    }
+  }
+
   AdamsBashforth<Order> position_;
   AdamsBashforth<Order> velocity_;
   AdamsBashforth<Order> spin_;

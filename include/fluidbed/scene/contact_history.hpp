@@ -24,12 +24,19 @@ class HistorySnapshot {
   void capture(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors,
                const std::vector<real>& history, const std::vector<Index>& ids, bool partners_are_particles = true) {
     const Index n = static_cast<Index>(ids.size());
+    // Nothing active (e.g. the first build): no row table either (8 B per particle at a rebuild).
+    bool any = false;
+    if (offsets.size() == static_cast<std::size_t>(n + 1))
+      for (Index k = offsets.front(); k < offsets.back() && !any; ++k) any = active(history, k);
+    if (!any) {
+      clear();
+      return;
+    }
     Index max_id = -1;
     for (Index id : ids) max_id = std::max(max_id, id);
     row_start_.assign(static_cast<std::size_t>(max_id + 2), 0);
     partner_.clear();
     values_.clear();
-    if (offsets.size() != static_cast<std::size_t>(n + 1)) return;
     // Count active entries per owner id, then fill (counting sort by id).
     for (Index i = 0; i < n; ++i)
       for (Index k = offsets[i]; k < offsets[i + 1]; ++k)

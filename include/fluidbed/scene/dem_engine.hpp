@@ -30,6 +30,7 @@
 #include <fluidbed/particles/particle_store.hpp>
 #include <fluidbed/scene/contact_history.hpp>
 #include <fluidbed/scene/dem_guards.hpp>
+#include <fluidbed/scene/pair_kernel.hpp>
 #include <fluidbed/search/verlet_list.hpp>
 
 #include <algorithm>
@@ -43,30 +44,11 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-
-// The per-contact body of the pair kernel must be inlined into its loop to be vectorised.
-#if defined(__GNUC__) || defined(__clang__)
-#define FLUIDBED_DEM_INLINE_LAMBDA __attribute__((always_inline))
-#else
-#define FLUIDBED_DEM_INLINE_LAMBDA
-#endif
-// sqrt that need not set errno is what lets GCC vectorise the pair kernel (and drop a branch
-// per sqrt); the kernel's arguments are never negative, so no errno is lost.
-#if defined(__GNUC__) && !defined(__clang__)
-#define FLUIDBED_DEM_KERNEL_OPTIONS __attribute__((optimize("no-math-errno")))
-#else
-#define FLUIDBED_DEM_KERNEL_OPTIONS
+#if defined(__GLIBC__)
+#include <malloc.h>  // malloc_trim
 #endif
 
 namespace fluidbed::scene {
-
-// The pair-force kernel of DemEngine (docs/performance.md). Both give the same sums in the same
-// order; they differ only in speed (and by FMA round-off where the blocked one is vectorised).
-//   single_pass: one loop over the candidates, contact by contact;
-//   blocked:     contact test, then the contact law vectorised across contacts, then the sums;
-//                it vectorises only where sqrt need not set errno (-fno-math-errno);
-//   automatic:   blocked when compiled with -fno-math-errno (__NO_MATH_ERRNO__), else single_pass.
-enum class PairKernel { automatic, single_pass, blocked };
 
 namespace detail {
 // Motion::rates_from_forces, false for a motion that does not declare it.
@@ -75,6 +57,11 @@ struct RatesFromForces : std::false_type {};
 template <class Motion>
 struct RatesFromForces<Motion, std::void_t<decltype(Motion::rates_from_forces)>>
     : std::bool_constant<Motion::rates_from_forces> {};
+// Motion::after_forces_fused (one threaded pass for x, v and w), false where not declared.
+template <class Motion, class = void>
+struct HasFusedAdvance : std::false_type {};
+template <class Motion>
+struct HasFusedAdvance<Motion, std::void_t<decltype(&Motion::after_forces_fused)>> : std::true_type {};
 }  // namespace detail
 
 template <class Recipe>
@@ -84,6 +71,7 @@ class DemEngine {
   using BroadPhase = typename Recipe::broad_phase;
   using Motion = typename Recipe::motion;
   using Coefficients = typename ContactModel::Coefficients;
+  using Kernel = PairForceKernel<ContactModel>;
   static constexpr int history_size = ContactModel::history_size;
   static constexpr bool has_history = history_size > 0;
   static constexpr bool integrates_rotation = ContactModel::needs_rotation;
@@ -182,7 +170,12 @@ class DemEngine {
 
   void finish_step() {
     const Index n3 = 3 * store_.size();
-    if constexpr (rates_from_forces) {
+    if constexpr (rates_from_forces && detail::HasFusedAdvance<Motion>::value) {
+      motion_.after_forces_fused(store_.position.data(), store_.velocity.data(), store_.force.data(),
+                                 store_.inverse_mass.data(), integrates_rotation ? store_.angular_velocity.data() : nullptr,
+                                 integrates_rotation ? store_.torque.data() : nullptr,
+                                 integrates_rotation ? store_.inverse_inertia.data() : nullptr, n3, params_.dt, chunk_count());
+    } else if constexpr (rates_from_forces) {
       motion_.after_forces_scaled(store_.position.data(), store_.velocity.data(), store_.force.data(),
                                   store_.inverse_mass.data(), n3, params_.dt);
       if constexpr (integrates_rotation)
@@ -303,7 +296,7 @@ class DemEngine {
     motion_.save_state(out, "dem.motion");
     out.write("dem.pair_history", pair_history_);
     out.write("dem.wall_history", wall_history_);
-    out.write("dem.wall_offsets", wall_offsets_);
+    out.write("dem.wall_offsets", wall_offsets());
     out.write("dem.wall_index", wall_index_);
     const Matrix3X& reference = broad_phase_.reference_position();
     out.write("dem.list_reference", reference.data(), static_cast<std::size_t>(rebuilds_ > 0 ? reference.size() : 0));
@@ -371,7 +364,8 @@ class DemEngine {
     motion_.load_state(in, "dem.motion");
     in.read("dem.pair_history", pair_history_);
     in.read("dem.wall_history", wall_history_);
-    in.read("dem.wall_offsets", wall_offsets_);
+    std::vector<Index> wall_offsets;
+    in.read("dem.wall_offsets", wall_offsets);
     in.read("dem.wall_index", wall_index_);
     std::vector<real> reference;
     std::vector<Index> offsets;
@@ -387,17 +381,20 @@ class DemEngine {
       throw InvalidParameter("checkpoint dem.list_neighbors", double(neighbors.size()),
                              "the pair list rebuilt from the saved reference positions (same skin and stencil)");
     const std::size_t h = static_cast<std::size_t>(history_size);
-    if (pair_history_.size() != neighbors.size() * h || wall_offsets_.size() != static_cast<std::size_t>(has_walls ? n + 1 : 0) ||
+    if (pair_history_.size() != neighbors.size() * h || wall_offsets.size() != static_cast<std::size_t>(has_walls ? n + 1 : 0) ||
         wall_history_.size() != wall_index_.size() * h)
       throw InvalidParameter("checkpoint dem.pair_history size", double(pair_history_.size()),
                              "history_size x the list's and the wall list's entries");
-    bool wall_csr = wall_offsets_.empty() || (wall_offsets_.front() == 0 && wall_offsets_.back() == Index(wall_index_.size()));
-    for (std::size_t i = 1; i < wall_offsets_.size(); ++i) wall_csr = wall_csr && wall_offsets_[i] >= wall_offsets_[i - 1];
+    bool wall_csr = wall_offsets.empty() || (wall_offsets.front() == 0 && wall_offsets.back() == Index(wall_index_.size()));
+    for (std::size_t i = 1; i < wall_offsets.size(); ++i) wall_csr = wall_csr && wall_offsets[i] >= wall_offsets[i - 1];
     if (!wall_csr)
-      throw InvalidParameter("checkpoint dem.wall_offsets", double(wall_offsets_.size()), "a CSR offset array over dem.wall_index");
+      throw InvalidParameter("checkpoint dem.wall_offsets", double(wall_offsets.size()), "a CSR offset array over dem.wall_index");
     for (std::int32_t w : wall_index_)
       if (w < 0 || w >= static_cast<std::int32_t>(walls_.size()))
         throw InvalidParameter("checkpoint dem.wall_index", w, "[0, " + std::to_string(walls_.size()) + ")");
+    wall_particle_.resize(wall_index_.size());
+    for (std::size_t i = 0; i + 1 < wall_offsets.size(); ++i)
+      for (Index k = wall_offsets[i]; k < wall_offsets[i + 1]; ++k) wall_particle_[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
     partition_pairs();
   }
 
@@ -472,7 +469,7 @@ class DemEngine {
     if (!first) check_state();
     if constexpr (has_history) {
       pair_snapshot_.capture(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.id);
-      if constexpr (has_walls) wall_snapshot_.capture(wall_offsets_, wall_index_, wall_history_, store_.id, false);
+      if constexpr (has_walls) wall_snapshot_.capture(wall_offsets(), wall_index_, wall_history_, store_.id, false);
       // The snapshot holds what survives; the old per-candidate arrays go before the build.
       std::vector<real>().swap(pair_history_);
       std::vector<std::uint8_t>().swap(touching_);
@@ -487,6 +484,7 @@ class DemEngine {
       }
     }
     broad_phase_.build(store_.position, store_.radius, domain_);
+    release_free_heap();  // before the history is allocated again
     ++rebuilds_;
     if constexpr (has_history) {
       const auto& off = broad_phase_.offsets();
@@ -503,6 +501,17 @@ class DemEngine {
     if constexpr (has_walls) build_wall_candidates();
     if constexpr (has_history) wall_snapshot_.clear();
     partition_pairs();
+    release_free_heap();  // and the snapshot's
+  }
+
+  // The build's scratch (cell bins, sorted copy, scan buffers: about 100 B per particle) is
+  // freed but, in glibc, stays resident inside the heap, where the history allocated next only
+  // partly reuses it: hand it back to the system (peak memory, docs/performance.md; rebuilds
+  // are rare). Elsewhere a no-op.
+  static void release_free_heap() {
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
   }
 
   static void permute_columns(Matrix3X& field, const std::vector<Index>& order) {
@@ -511,26 +520,39 @@ class DemEngine {
     field.swap(out);
   }
 
-  // Particle–wall candidates: within radius + skin of a wall plane at the rebuild.
+  // Particle–wall candidates: within radius + skin of a wall plane at the rebuild, listed as
+  // (particle, wall) in particle order (only the few particles near a wall cost anything).
   void build_wall_candidates() {
     const Index n = store_.size();
-    wall_offsets_.assign(static_cast<std::size_t>(n + 1), 0);
+    wall_particle_.clear();
     wall_index_.clear();
     for (Index i = 0; i < n; ++i) {
       for (std::size_t w = 0; w < walls_.size(); ++w) {
         const real distance = (store_.position.col(i) - walls_[w].point).dot(walls_[w].normal);
-        if (distance < store_.radius(i) + params_.skin) wall_index_.push_back(static_cast<std::int32_t>(w));
+        if (distance < store_.radius(i) + params_.skin) {
+          wall_particle_.push_back(static_cast<std::int32_t>(i));
+          wall_index_.push_back(static_cast<std::int32_t>(w));
+        }
       }
-      wall_offsets_[static_cast<std::size_t>(i + 1)] = static_cast<Index>(wall_index_.size());
     }
+    wall_particle_.shrink_to_fit();
+    wall_index_.shrink_to_fit();
     if constexpr (has_history) {
       wall_history_.assign(wall_index_.size() * history_size, 0.0);
       if (wall_snapshot_.size() > 0)
-        for (Index i = 0; i < n; ++i)
-          for (Index k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k)
-            wall_snapshot_.restore(store_.id[static_cast<std::size_t>(i)], wall_index_[static_cast<std::size_t>(k)],
-                                   wall_history_.data() + k * history_size, false);
+        for (std::size_t k = 0; k < wall_index_.size(); ++k)
+          wall_snapshot_.restore(store_.id[static_cast<std::size_t>(wall_particle_[k])], wall_index_[k],
+                                 wall_history_.data() + k * history_size, false);
     }
+  }
+
+  // The wall list as CSR offsets per particle (checkpoints and history snapshots).
+  std::vector<Index> wall_offsets() const {
+    if constexpr (!has_walls) return {};
+    std::vector<Index> offsets(static_cast<std::size_t>(store_.size() + 1), 0);
+    for (std::int32_t i : wall_particle_) ++offsets[static_cast<std::size_t>(i) + 1];
+    for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
+    return offsets;
   }
 
   static int resolve_threads(int requested) {
@@ -581,7 +603,7 @@ class DemEngine {
     if (reach >= 2147483647.0)
       throw InvalidParameter("particles x 3 or pair candidates x history size", reach, "below 2^31 - 1 (32-bit kernel indices)");
     blocks_.resize(static_cast<std::size_t>(team));
-    for (PairBlock& block : blocks_) block.reserve(PairBlock::default_capacity);
+    for (auto& block : blocks_) block.reserve(Kernel::Block::default_capacity);
     refresh_touching();
   }
 
@@ -623,321 +645,33 @@ class DemEngine {
     if constexpr (integrates_rotation) store_.torque.setZero();
   }
 
-  // One chunk's contact list for a block of particles, structure of arrays: the pair (i, j),
-  // its candidate index k, the separation x_j - x_i and its square (pass A), and the force on
-  // i and n x F_t (pass B). Entries past the contacts are scratch. A few kB, reused.
-  struct PairBlock {
-    static constexpr std::size_t default_capacity = 256;
-    std::vector<std::int32_t> i, j, k;
-    std::vector<real> dx, dy, dz, dist2, fx, fy, fz, tx, ty, tz;
-    std::size_t capacity() const { return i.size(); }
-    void reserve(std::size_t count) {
-      if (count <= capacity()) return;
-      for (auto* a : {&i, &j, &k}) a->resize(count);
-      for (auto* a : {&dx, &dy, &dz, &dist2, &fx, &fy, &fz}) a->resize(count);
-      if constexpr (integrates_rotation)
-        for (auto* a : {&tx, &ty, &tz}) a->resize(count);
-    }
-  };
-
-  // Pair forces of chunk `chunk`; `force`/`torque` hold 3 reals per particle from index `base`.
-  // Blocks of particles go through three passes (docs/performance.md, "pair loop"):
-  //   A. every candidate: separation, contact test, branch-free append to the block's contact
-  //      list; a contact that ended has its history zeroed (touching_ flags: no history read);
-  //   B. every contact of the block: the contact law, one straight-line body per contact over
-  //      structure-of-arrays inputs and outputs, which the compiler vectorises across contacts;
-  //   C. the forces and torques added in the candidate order of the old single loop, so the
-  //      sums, and the results, are bit-identical to it.
+  // Pair forces of chunk `chunk` (scene/pair_kernel.hpp); `force`/`torque` hold 3 reals per
+  // particle from index `base`.
   template <bool Periodic>
   Index pair_range(int chunk, real* force, real* torque, Index base) {
-    return blocked_ ? pair_range_blocked<Periodic>(chunk, force, torque, base)
-                    : pair_range_direct<Periodic>(chunk, force, torque, base);
-  }
-  template <bool Periodic>
-  Index pair_range_blocked(int chunk, real* force, real* torque, Index base) {
-    const Index i0 = chunk_begin_[static_cast<std::size_t>(chunk)];
-    const Index i1 = chunk_begin_[static_cast<std::size_t>(chunk + 1)];
-    const Index* off = broad_phase_.offsets().data();
-    const std::int32_t* nb = broad_phase_.neighbors().data();
-    const real* x = store_.position.data();
-    const real* radius = store_.radius.data();
-    PairBlock& block = blocks_[static_cast<std::size_t>(chunk)];
-    std::uint8_t* touching = nullptr;
-    real* history = nullptr;
+    typename Kernel::Inputs in;
+    in.offsets = broad_phase_.offsets().data();
+    in.neighbors = broad_phase_.neighbors().data();
+    in.position = store_.position.data();
+    in.velocity = store_.velocity.data();
+    in.angular_velocity = store_.angular_velocity.data();
+    in.radius = store_.radius.data();
+    in.mass = store_.mass.data();
+    in.material = store_.material.data();
+    in.coefficients = pair_coefficients_.data();
+    in.materials = materials_.size();
+    in.single_material = single_material_;
     if constexpr (has_history) {
-      touching = touching_.data();
-      history = pair_history_.data();
+      in.history = pair_history_.data();
+      in.touching = touching_.data();
     }
-    force -= 3 * base;  // index by particle
-    if constexpr (integrates_rotation) torque -= 3 * base;
-    Index contacts = 0;
-    Index i = i0;
-    while (i < i1) {
-      // Pass A: whole particles until the block is full. Raw pointers in locals: the byte
-      // stores to `touching` could alias anything reached through members.
-      const Index first = i;
-      for (Index end = first; end < i1; ++end) {
-        const std::size_t candidates = static_cast<std::size_t>(off[end + 1] - off[first]);
-        if (candidates > block.capacity()) {
-          if (end == first) block.reserve(candidates);
-          break;
-        }
-      }
-      std::int32_t* bi = block.i.data();
-      std::int32_t* bj = block.j.data();
-      std::int32_t* bk = block.k.data();
-      real* bdx = block.dx.data();
-      real* bdy = block.dy.data();
-      real* bdz = block.dz.data();
-      real* bd2 = block.dist2.data();
-      const std::size_t capacity = block.capacity();
-      std::size_t n = 0;
-      for (; i < i1 && static_cast<std::size_t>(off[i + 1] - off[first]) <= capacity; ++i) {
-        const real xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
-        const real ri = radius[i];
-        for (Index k = off[i]; k < off[i + 1]; ++k) {
-          const std::int32_t j = nb[k];
-          Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);
-          if constexpr (Periodic) d = domain_.minimum_image(d);
-          const real rsum = ri + radius[j];
-          const real dist2 = d.squaredNorm();
-          // 1 when touching (NaN too: evaluated, and caught by the checks). Integer arithmetic
-          // only, so that no branch depends on it (half of the candidates touch).
-          const unsigned in_contact = static_cast<unsigned>(!(dist2 >= rsum * rsum));
-          bi[n] = static_cast<std::int32_t>(i);
-          bj[n] = j;
-          bk[n] = static_cast<std::int32_t>(k);
-          bdx[n] = d[0];
-          bdy[n] = d[1];
-          bdz[n] = d[2];
-          bd2[n] = dist2;
-          n += in_contact;
-          if constexpr (has_history) {
-            // A contact that ended must restart from zero (rare: a predictable branch).
-            const unsigned was = touching[k];
-            touching[k] = static_cast<std::uint8_t>(in_contact);
-            if (was > in_contact)
-              for (int c = 0; c < history_size; ++c) history[k * history_size + c] = 0.0;
-          }
-        }
-      }
-      contacts += static_cast<Index>(n);
-      evaluate_block(block, n);  // pass B
-      // Pass C, contact by contact; a particle's contacts are consecutive.
-      const real* fx = block.fx.data();
-      const real* fy = block.fy.data();
-      const real* fz = block.fz.data();
-      const real* tx = block.tx.data();
-      const real* ty = block.ty.data();
-      const real* tz = block.tz.data();
-      std::size_t c = 0;
-      while (c < n) {
-        const std::int32_t p = bi[c];
-        const real rp = radius[p];
-        real fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
-        for (; c < n && bi[c] == p; ++c) {
-          const std::int32_t j = bj[c];
-          fi0 += fx[c];
-          fi1 += fy[c];
-          fi2 += fz[c];
-          force[3 * j] -= fx[c];
-          force[3 * j + 1] -= fy[c];
-          force[3 * j + 2] -= fz[c];
-          if constexpr (integrates_rotation) {
-            const real rj = radius[j];
-            ti0 += rp * tx[c];
-            ti1 += rp * ty[c];
-            ti2 += rp * tz[c];
-            torque[3 * j] += rj * tx[c];
-            torque[3 * j + 1] += rj * ty[c];
-            torque[3 * j + 2] += rj * tz[c];
-          }
-        }
-        force[3 * p] += fi0;
-        force[3 * p + 1] += fi1;
-        force[3 * p + 2] += fi2;
-        if constexpr (integrates_rotation) {
-          torque[3 * p] += ti0;
-          torque[3 * p + 1] += ti1;
-          torque[3 * p + 2] += ti2;
-        }
-      }
-      (void)tx;
-      (void)ty;
-      (void)tz;
-    }
-    return contacts;
-  }
-
-  // pair_range in one pass over the candidates, contact by contact (the kernel used when the
-  // blocked one cannot be vectorised; the same sums in the same order).
-  template <bool Periodic>
-  Index pair_range_direct(int chunk, real* force, real* torque, Index base) {
+    in.dt = params_.dt;
+    in.domain = &domain_;
+    in.model = &model_;
     const Index i0 = chunk_begin_[static_cast<std::size_t>(chunk)];
     const Index i1 = chunk_begin_[static_cast<std::size_t>(chunk + 1)];
-    const Index* off = broad_phase_.offsets().data();
-    const std::int32_t* nb = broad_phase_.neighbors().data();
-    const real* x = store_.position.data();
-    const real* v = store_.velocity.data();
-    const real* w = store_.angular_velocity.data();
-    const real* radius = store_.radius.data();
-    const real* mass = store_.mass.data();
-    const std::int32_t* material = store_.material.data();
-    const Coefficients* coefficients = pair_coefficients_.data();
-    const int materials = materials_.size();
-    const bool single = single_material_;
-    real* history_base = nullptr;
-    if constexpr (has_history) history_base = pair_history_.data();
-    const real dt = params_.dt;
-    force -= 3 * base;  // index by particle
-    if constexpr (integrates_rotation) torque -= 3 * base;
-    Index contacts = 0;
-    for (Index i = i0; i < i1; ++i) {
-      const real xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
-      const real ri = radius[i], mi = mass[i];
-      real fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
-      for (Index k = off[i]; k < off[i + 1]; ++k) {
-        const Index j = nb[k];
-        Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);
-        if constexpr (Periodic) d = domain_.minimum_image(d);
-        const real rj = radius[j];
-        const real rsum = ri + rj;
-        const real dist2 = d.squaredNorm();
-        if (dist2 >= rsum * rsum) {
-          // A contact that ended must restart from zero; most candidates were never touching,
-          // so the stores are skipped when the history is already zero (docs/performance.md).
-          if constexpr (has_history) clear_history_if_set(history_base + k * history_size);
-          continue;
-        }
-        ++contacts;
-        const real dist = std::sqrt(dist2);
-        contact::PairGeometry g;
-        g.normal = d / dist;
-        g.overlap = rsum - dist;
-        g.effective_radius = ri * rj / rsum;
-        g.effective_mass = mi * mass[j] / (mi + mass[j]);
-        g.contact_velocity = Vec3(v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1], v[3 * i + 2] - v[3 * j + 2]);
-        if constexpr (integrates_rotation) {
-          const Vec3 spin = ri * Vec3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) + rj * Vec3(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
-          g.contact_velocity += spin.cross(g.normal);
-        }
-        real* history = nullptr;
-        if constexpr (has_history) history = history_base + k * history_size;
-        const Coefficients& c =
-            single ? coefficients[0] : coefficients[static_cast<std::size_t>(material[i] * materials + material[j])];
-        const contact::ContactForce f = model_.evaluate(g, c, history, dt);
-        fi0 += f.force[0];
-        fi1 += f.force[1];
-        fi2 += f.force[2];
-        force[3 * j] -= f.force[0];
-        force[3 * j + 1] -= f.force[1];
-        force[3 * j + 2] -= f.force[2];
-        if constexpr (integrates_rotation) {
-          const Vec3 arm_torque = g.normal.cross(f.tangential);
-          ti0 += ri * arm_torque[0];
-          ti1 += ri * arm_torque[1];
-          ti2 += ri * arm_torque[2];
-          torque[3 * j] += rj * arm_torque[0];
-          torque[3 * j + 1] += rj * arm_torque[1];
-          torque[3 * j + 2] += rj * arm_torque[2];
-        }
-      }
-      force[3 * i] += fi0;
-      force[3 * i + 1] += fi1;
-      force[3 * i + 2] += fi2;
-      if constexpr (integrates_rotation) {
-        torque[3 * i] += ti0;
-        torque[3 * i + 1] += ti1;
-        torque[3 * i + 2] += ti2;
-      }
-    }
-    return contacts;
-  }
-
-  // Pass B of pair_range: the contact law for block contacts [0, n). Outputs the force on i
-  // (fx, fy, fz) and n x F_t (tx, ty, tz; torque on i is R_i n x F_t, on j R_j n x F_t).
-  FLUIDBED_DEM_KERNEL_OPTIONS void evaluate_block(PairBlock& block, std::size_t n) {
-    const real* v = store_.velocity.data();
-    const real* w = store_.angular_velocity.data();
-    const real* radius = store_.radius.data();
-    const real* mass = store_.mass.data();
-    const std::int32_t* material = store_.material.data();
-    const Coefficients* coefficients = pair_coefficients_.data();
-    const int materials = materials_.size();
-    const bool single = single_material_;
-    real* history_base = nullptr;
-    if constexpr (has_history) history_base = pair_history_.data();
-    const real dt = params_.dt;
-    const std::int32_t* bi = block.i.data();
-    const std::int32_t* bj = block.j.data();
-    const std::int32_t* bk = block.k.data();
-    const real* dx = block.dx.data();
-    const real* dy = block.dy.data();
-    const real* dz = block.dz.data();
-    const real* dist2 = block.dist2.data();
-    real* fx = block.fx.data();
-    real* fy = block.fy.data();
-    real* fz = block.fz.data();
-    real* tx = block.tx.data();
-    real* ty = block.ty.data();
-    real* tz = block.tz.data();
-    // Plain reals and 32-bit indices only: GCC 12 vectorises this body (gathers, scatters to
-    // the history, masked selects) but not one built from Eigen objects.
-    // By-value captures (a by-reference capture makes every pointer a memory load the stores
-    // might alias) and history copied through index arithmetic (GCC gathers base[index]).
-    auto body = [=](std::size_t c, const Coefficients& coefficient) FLUIDBED_DEM_INLINE_LAMBDA {
-      const int i = bi[c], j = bj[c];
-      const real ri = radius[i], rj = radius[j];
-      const real rsum = ri + rj;
-      const real dist = std::sqrt(dist2[c]);
-      contact::PairLane g;
-      g.normal[0] = dx[c] / dist;
-      g.normal[1] = dy[c] / dist;
-      g.normal[2] = dz[c] / dist;
-      g.overlap = rsum - dist;
-      g.effective_radius = ri * rj / rsum;
-      const real mi = mass[i], mj = mass[j];
-      g.effective_mass = mi * mj / (mi + mj);
-      for (int a = 0; a < 3; ++a) g.contact_velocity[a] = v[3 * i + a] - v[3 * j + a];
-      if constexpr (integrates_rotation) {
-        contact::Real3 spin;
-        for (int a = 0; a < 3; ++a) spin[a] = ri * w[3 * i + a] + rj * w[3 * j + a];
-        g.contact_velocity[0] += spin[1] * g.normal[2] - spin[2] * g.normal[1];
-        g.contact_velocity[1] += spin[2] * g.normal[0] - spin[0] * g.normal[2];
-        g.contact_velocity[2] += spin[0] * g.normal[1] - spin[1] * g.normal[0];
-      }
-      contact::Real3 xi{{0.0, 0.0, 0.0}};
-      const int h = history_size * bk[c];
-      if constexpr (has_history)
-        for (int a = 0; a < 3; ++a) xi[a] = history_base[h + a];
-      const contact::LaneForce f = model_.evaluate_lane(g, coefficient, xi, dt);
-      if constexpr (has_history)
-        for (int a = 0; a < 3; ++a) history_base[h + a] = xi[a];
-      fx[c] = f.force[0];
-      fy[c] = f.force[1];
-      fz[c] = f.force[2];
-      if constexpr (integrates_rotation) {
-        const contact::Real3& t = f.tangential;
-        tx[c] = g.normal[1] * t[2] - g.normal[2] * t[1];
-        ty[c] = g.normal[2] * t[0] - g.normal[0] * t[2];
-        tz[c] = g.normal[0] * t[1] - g.normal[1] * t[0];
-      }
-    };
-    if (single) {
-      const Coefficients coefficient = coefficients[0];
-#if defined(_OPENMP) && defined(__NO_MATH_ERRNO__)  // else sqrt blocks it (clang: -Wpass-failed)
-#pragma omp simd
-#endif
-      for (std::size_t c = 0; c < n; ++c) body(c, coefficient);
-    } else {
-      for (std::size_t c = 0; c < n; ++c)
-        body(c, coefficients[static_cast<std::size_t>(material[bi[c]] * materials + material[bj[c]])]);
-    }
-    (void)bk;
-    (void)w;
-    (void)tx;
-    (void)ty;
-    (void)tz;
+    return blocked_ ? Kernel::template blocked<Periodic>(in, i0, i1, blocks_[static_cast<std::size_t>(chunk)], force, torque, base)
+                    : Kernel::template direct<Periodic>(in, i0, i1, force, torque, base);
   }
 
   template <bool Periodic>
@@ -983,44 +717,61 @@ class DemEngine {
     pair_contacts_ = contacts;
   }
 
+  // Over the wall candidates; chunk t takes those of its particles, so a particle's wall forces
+  // are added by one thread in list order (bit-identical for any `threads`).
   void wall_loop() {
-    const Index n = store_.size();
     const int team = chunk_count();
+    const std::int32_t* owner = wall_particle_.data();
+    const std::int32_t* which = wall_index_.data();
+    const real* x = store_.position.data();
+    const real* v = store_.velocity.data();
+    const real* w = store_.angular_velocity.data();
+    const real* radius = store_.radius.data();
+    const real* mass = store_.mass.data();
+    real* force = store_.force.data();
+    real* torque = store_.torque.data();
+    const std::size_t count = wall_particle_.size();
     Index contacts = 0;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(team) if (team > 1) reduction(+ : contacts)
+#pragma omp parallel for schedule(static, 1) num_threads(team) if (team > 1) reduction(+ : contacts)
 #endif
-    for (Index i = 0; i < n; ++i) {
-      for (Index k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
-        const auto& wall = walls_[static_cast<std::size_t>(wall_index_[static_cast<std::size_t>(k)])];
-        contact::PairGeometry g;
+    for (int t = 0; t < team; ++t) {
+      // Candidates of the particles [chunk_begin_[t], chunk_begin_[t + 1]).
+      const auto lo = static_cast<std::int32_t>(team > 1 ? chunk_begin_[static_cast<std::size_t>(t)] : 0);
+      const auto hi = static_cast<std::int32_t>(team > 1 ? chunk_begin_[static_cast<std::size_t>(t + 1)] : store_.size());
+      std::size_t k = static_cast<std::size_t>(std::lower_bound(owner, owner + count, lo) - owner);
+      for (; k < count && owner[k] < hi; ++k) {
+        const std::int32_t i = owner[k];
+        const auto& wall = walls_[static_cast<std::size_t>(which[k])];
+        const Vec3 xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
         real* history = nullptr;
         if constexpr (has_history) history = wall_history_.data() + k * history_size;
-        if (!contact::wall_contact(wall, store_.position.col(i), store_.velocity.col(i),
-                                   integrates_rotation ? Vec3(store_.angular_velocity.col(i)) : Vec3::Zero(),
-                                   store_.radius(i), store_.mass(i), g)) {
-          if constexpr (has_history) clear_history_if_set(history);
+        const real overlap = radius[i] - contact::wall_distance(wall, xi);
+        if (!(overlap > 0.0)) {
+          if constexpr (has_history) Kernel::clear_history_if_set(history);
           continue;
         }
+        contact::PairGeometry g;
+        g.normal = -wall.normal;
+        g.overlap = overlap;
+        g.effective_radius = radius[i];
+        g.effective_mass = mass[i];
+        g.contact_velocity = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+        if constexpr (integrates_rotation)
+          g.contact_velocity += radius[i] * Vec3(w[3 * i], w[3 * i + 1], w[3 * i + 2]).cross(g.normal);
         ++contacts;
         const int m = store_.material[static_cast<std::size_t>(i)];
         const contact::ContactForce f = model_.evaluate(g, wall_coefficients_[static_cast<std::size_t>(m)], history, params_.dt);
-        store_.force.col(i) += f.force;
-        if constexpr (integrates_rotation) store_.torque.col(i) += store_.radius(i) * g.normal.cross(f.tangential);
+        for (int a = 0; a < 3; ++a) force[3 * i + a] += f.force[a];
+        if constexpr (integrates_rotation) {
+          const Vec3 arm = radius[i] * g.normal.cross(f.tangential);
+          for (int a = 0; a < 3; ++a) torque[3 * i + a] += arm[a];
+        }
       }
     }
+    (void)w;
+    (void)torque;
     wall_contacts_ = contacts;
-  }
-
-  static void clear_history_if_set(real* h) {
-#ifdef FLUIDBED_DEM_ALWAYS_CLEAR_HISTORY  // the unconditional stores, kept to measure the skip
-    for (int c = 0; c < history_size; ++c) h[c] = 0.0;
-#else
-    bool set = false;
-    for (int c = 0; c < history_size; ++c) set = set || h[c] != 0.0;
-    if (set)
-      for (int c = 0; c < history_size; ++c) h[c] = 0.0;
-#endif
   }
 
   void compute_accelerations() {
@@ -1052,8 +803,7 @@ class DemEngine {
   std::vector<Coefficients> pair_coefficients_, wall_coefficients_;
   bool single_material_ = true;
   std::vector<contact::PlaneWall> walls_;
-  std::vector<Index> wall_offsets_;
-  std::vector<std::int32_t> wall_index_;
+  std::vector<std::int32_t> wall_particle_, wall_index_;  // wall candidates: (particle, wall)
   std::vector<real> pair_history_, wall_history_;
   HistorySnapshot<(history_size > 0 ? history_size : 1)> pair_snapshot_, wall_snapshot_;
   Matrix3X acceleration_, angular_acceleration_;
@@ -1069,7 +819,7 @@ class DemEngine {
   int threads_ = 1;
   std::vector<Index> chunk_begin_;
   std::vector<ForceBuffer> buffers_;
-  std::vector<PairBlock> blocks_;        // per chunk
+  std::vector<typename Kernel::Block> blocks_;  // per chunk
   std::vector<std::uint8_t> touching_;   // per pair candidate (blocked kernel, recipes with history)
   bool blocked_ = false;                 // Params::pair_kernel resolved
   bool initial_forces_done_ = false;

@@ -1,0 +1,403 @@
+// The pair-force kernel of scene::DemEngine: for the particles [i0, i1) of a half candidate list
+// (CSR, search/half_pair_list.hpp) it tests each candidate for contact, evaluates the contact
+// law (ContactModel::evaluate_lane: e.g. Hertz + Tsuji damping + Mindlin–Tsuji friction, SPEC
+// §5; its equations, citations, units and signs are in contact/*.hpp) and adds equal and
+// opposite forces (force on i = -F_n n + F_t, with n from i to j) and the torques R n x F_t to
+// 3-real-per-particle arrays. Two kernels, the same sums in the same order (PairKernel):
+//   single_pass: contact by contact over the candidates;
+//   blocked:     blocks of whole particles in three passes (docs/performance.md):
+//     A. every candidate: separation, contact test and a branch-free append to the block's
+//        contact list; the per-candidate `touching` flag says whether the history may be
+//        non-zero, so a contact that ended is zeroed without reading its history;
+//     B. every contact of the block: the contact law on plain reals, which GCC vectorises
+//        (gathers, scatters to the history, masked selects) when sqrt need not set errno;
+//     C. forces and torques added in the candidate order of the single pass.
+// Tangential history: history_size reals per candidate k, zero when the contact starts.
+// Tested in tests/unit/scene/dem_pair_kernel_test.cpp (both kernels against each other and
+// against a brute-force sum) and through every DEM test of tests/physics/.
+#pragma once
+
+#include <fluidbed/contact/geometry.hpp>
+#include <fluidbed/core/types.hpp>
+#include <fluidbed/search/domain.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+// The per-contact body of the pair kernel must be inlined into its loop to be vectorised.
+#if defined(__GNUC__) || defined(__clang__)
+#define FLUIDBED_DEM_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define FLUIDBED_DEM_INLINE_LAMBDA
+#endif
+// sqrt that need not set errno is what lets GCC vectorise the pair kernel (and drop a branch
+// per sqrt); the kernel's arguments are never negative, so no errno is lost.
+#if defined(__GNUC__) && !defined(__clang__)
+#define FLUIDBED_DEM_KERNEL_OPTIONS __attribute__((optimize("no-math-errno")))
+#else
+#define FLUIDBED_DEM_KERNEL_OPTIONS
+#endif
+
+namespace fluidbed::scene {
+
+// The pair-force kernel of DemEngine (docs/performance.md). Both give the same sums in the same
+// order; they differ only in speed (and by FMA round-off where the blocked one is vectorised).
+//   single_pass: one loop over the candidates, contact by contact;
+//   blocked:     contact test, then the contact law vectorised across contacts, then the sums;
+//                it vectorises only where sqrt need not set errno (-fno-math-errno);
+//   automatic:   blocked when compiled with -fno-math-errno (__NO_MATH_ERRNO__), else single_pass.
+enum class PairKernel { automatic, single_pass, blocked };
+
+// What the kernel reads and writes, as raw arrays of the particle store (3 reals per particle
+// for vectors, particle i at 3 i) and of the candidate list.
+template <class ContactModel>
+struct PairForceInputs {
+  const Index* offsets = nullptr;            // CSR offsets of the half list (n + 1)
+  const std::int32_t* neighbors = nullptr;   // candidate partners j
+  const real* position = nullptr;            // [m]
+  const real* velocity = nullptr;            // [m s^-1]
+  const real* angular_velocity = nullptr;    // [rad s^-1]
+  const real* radius = nullptr;              // [m]
+  const real* mass = nullptr;                // [kg]
+  const std::int32_t* material = nullptr;    // material index per particle
+  const typename ContactModel::Coefficients* coefficients = nullptr;  // materials x materials
+  int materials = 1;
+  bool single_material = true;               // coefficients[0] for every pair
+  real* history = nullptr;                   // history_size reals per candidate (null: none)
+  std::uint8_t* touching = nullptr;          // per candidate (blocked kernel with history)
+  real dt = 0.0;                             // time step [s]
+  const search::Domain* domain = nullptr;    // minimum image on periodic axes
+  const ContactModel* model = nullptr;
+};
+
+template <class ContactModel>
+class PairForceKernel {
+ public:
+  using Coefficients = typename ContactModel::Coefficients;
+  using Inputs = PairForceInputs<ContactModel>;
+  static constexpr int history_size = ContactModel::history_size;
+  static constexpr bool has_history = history_size > 0;
+  static constexpr bool integrates_rotation = ContactModel::needs_rotation;
+
+  // One chunk's contact list for a block of particles, structure of arrays: the pair (i, j),
+  // its candidate index k, the separation x_j - x_i and its square (pass A), and the force on
+  // i and n x F_t (pass B). Entries past the contacts are scratch. A few kB, reused.
+  struct Block {
+    static constexpr std::size_t default_capacity = 256;
+    std::vector<std::int32_t> i, j, k;
+    std::vector<real> dx, dy, dz, dist2, fx, fy, fz, tx, ty, tz;
+    std::size_t capacity() const { return i.size(); }
+    void reserve(std::size_t count) {
+      if (count <= capacity()) return;
+      for (auto* a : {&i, &j, &k}) a->resize(count);
+      for (auto* a : {&dx, &dy, &dz, &dist2, &fx, &fy, &fz}) a->resize(count);
+      if constexpr (integrates_rotation)
+        for (auto* a : {&tx, &ty, &tz}) a->resize(count);
+    }
+  };
+
+
+  // Pair forces of the particles [i0, i1); `force`/`torque` hold 3 reals per particle from
+  // index `base` (a thread's window). Returns the number of contacts. Passes A-C above.
+  template <bool Periodic>
+  static Index blocked(const Inputs& in, Index i0, Index i1, Block& block, real* force_out, real* torque_out, Index base) {
+    // Raw pointers in locals, the written ones __restrict: the byte stores to `touching` could
+    // otherwise alias anything, and every bound and pointer would be reloaded per candidate.
+    const Index* __restrict off = in.offsets;
+    const std::int32_t* __restrict nb = in.neighbors;
+    const real* __restrict x = in.position;
+    const real* __restrict radius = in.radius;
+    std::uint8_t* __restrict touching = nullptr;
+    real* __restrict history = nullptr;
+    if constexpr (has_history) {
+      touching = in.touching;
+      history = in.history;
+    }
+    real* __restrict force = force_out - 3 * base;  // index by particle
+    real* __restrict torque = integrates_rotation ? torque_out - 3 * base : torque_out;
+    const search::Domain& domain = *in.domain;
+    Index contacts = 0;
+    Index i = i0;
+    while (i < i1) {
+      // Pass A: whole particles until the block is full.
+      const Index first = i;
+      const Index k_first = off[first];
+      if (static_cast<std::size_t>(off[first + 1] - k_first) > block.capacity())
+        block.reserve(static_cast<std::size_t>(off[first + 1] - k_first));
+      std::int32_t* __restrict bi = block.i.data();
+      std::int32_t* __restrict bj = block.j.data();
+      std::int32_t* __restrict bk = block.k.data();
+      real* __restrict bdx = block.dx.data();
+      real* __restrict bdy = block.dy.data();
+      real* __restrict bdz = block.dz.data();
+      real* __restrict bd2 = block.dist2.data();
+      const Index k_limit = k_first + static_cast<Index>(block.capacity());
+      std::size_t n = 0;
+      for (; i < i1; ++i) {
+        const Index k_begin = off[i], k_end = off[i + 1];
+        if (k_end > k_limit) break;
+        const real xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+        const real ri = radius[i];
+        for (Index k = k_begin; k < k_end; ++k) {
+          const std::int32_t j = nb[k];
+          Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);
+          if constexpr (Periodic) d = domain.minimum_image(d);
+          const real rsum = ri + radius[j];
+          const real dist2 = d.squaredNorm();
+          // 1 when touching (NaN too: evaluated, and caught by the checks). Integer arithmetic
+          // only, so that no branch depends on it (half of the candidates touch).
+          const unsigned in_contact = static_cast<unsigned>(!(dist2 >= rsum * rsum));
+          bi[n] = static_cast<std::int32_t>(i);
+          bj[n] = j;
+          bk[n] = static_cast<std::int32_t>(k);
+          bdx[n] = d[0];
+          bdy[n] = d[1];
+          bdz[n] = d[2];
+          bd2[n] = dist2;
+          n += in_contact;
+          if constexpr (has_history) {
+            // A contact that ended must restart from zero (rare: a predictable branch).
+            const unsigned was = touching[k];
+            touching[k] = static_cast<std::uint8_t>(in_contact);
+            if (was > in_contact)
+              for (int c = 0; c < history_size; ++c) history[k * history_size + c] = 0.0;
+          }
+        }
+      }
+      contacts += static_cast<Index>(n);
+      evaluate_block(in, block, n);  // pass B
+      // Pass C, contact by contact; a particle's contacts are consecutive.
+      const real* __restrict fx = block.fx.data();
+      const real* __restrict fy = block.fy.data();
+      const real* __restrict fz = block.fz.data();
+      const real* __restrict tx = block.tx.data();
+      const real* __restrict ty = block.ty.data();
+      const real* __restrict tz = block.tz.data();
+      std::size_t c = 0;
+      while (c < n) {
+        const std::int32_t p = bi[c];
+        const real rp = radius[p];
+        real fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
+        for (; c < n && bi[c] == p; ++c) {
+          const std::int32_t j = bj[c];
+          fi0 += fx[c];
+          fi1 += fy[c];
+          fi2 += fz[c];
+          force[3 * j] -= fx[c];
+          force[3 * j + 1] -= fy[c];
+          force[3 * j + 2] -= fz[c];
+          if constexpr (integrates_rotation) {
+            const real rj = radius[j];
+            ti0 += rp * tx[c];
+            ti1 += rp * ty[c];
+            ti2 += rp * tz[c];
+            torque[3 * j] += rj * tx[c];
+            torque[3 * j + 1] += rj * ty[c];
+            torque[3 * j + 2] += rj * tz[c];
+          }
+        }
+        force[3 * p] += fi0;
+        force[3 * p + 1] += fi1;
+        force[3 * p + 2] += fi2;
+        if constexpr (integrates_rotation) {
+          torque[3 * p] += ti0;
+          torque[3 * p + 1] += ti1;
+          torque[3 * p + 2] += ti2;
+        }
+      }
+      (void)tx;
+      (void)ty;
+      (void)tz;
+      (void)torque;
+    }
+    return contacts;
+  }
+
+  // The same in one pass over the candidates, contact by contact (the kernel used when the
+  // blocked one cannot be vectorised; the same sums in the same order).
+  template <bool Periodic>
+  static Index direct(const Inputs& in, Index i0, Index i1, real* force, real* torque, Index base) {
+    const Index* off = in.offsets;
+    const std::int32_t* nb = in.neighbors;
+    const real* x = in.position;
+    const real* v = in.velocity;
+    const real* w = in.angular_velocity;
+    const real* radius = in.radius;
+    const real* mass = in.mass;
+    const std::int32_t* material = in.material;
+    const Coefficients* coefficients = in.coefficients;
+    const int materials = in.materials;
+    const bool single = in.single_material;
+    real* history_base = nullptr;
+    if constexpr (has_history) history_base = in.history;
+    const real dt = in.dt;
+    force -= 3 * base;  // index by particle
+    if constexpr (integrates_rotation) torque -= 3 * base;
+    Index contacts = 0;
+    for (Index i = i0; i < i1; ++i) {
+      const real xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+      const real ri = radius[i], mi = mass[i];
+      real fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
+      for (Index k = off[i]; k < off[i + 1]; ++k) {
+        const Index j = nb[k];
+        Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);
+        if constexpr (Periodic) d = in.domain->minimum_image(d);
+        const real rj = radius[j];
+        const real rsum = ri + rj;
+        const real dist2 = d.squaredNorm();
+        if (dist2 >= rsum * rsum) {
+          // A contact that ended must restart from zero; most candidates were never touching,
+          // so the stores are skipped when the history is already zero (docs/performance.md).
+          if constexpr (has_history) clear_history_if_set(history_base + k * history_size);
+          continue;
+        }
+        ++contacts;
+        const real dist = std::sqrt(dist2);
+        contact::PairGeometry g;
+        g.normal = d / dist;
+        g.overlap = rsum - dist;
+        g.effective_radius = ri * rj / rsum;
+        g.effective_mass = mi * mass[j] / (mi + mass[j]);
+        g.contact_velocity = Vec3(v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1], v[3 * i + 2] - v[3 * j + 2]);
+        if constexpr (integrates_rotation) {
+          const Vec3 spin = ri * Vec3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) + rj * Vec3(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
+          g.contact_velocity += spin.cross(g.normal);
+        }
+        real* history = nullptr;
+        if constexpr (has_history) history = history_base + k * history_size;
+        const Coefficients& c =
+            single ? coefficients[0] : coefficients[static_cast<std::size_t>(material[i] * materials + material[j])];
+        const contact::ContactForce f = in.model->evaluate(g, c, history, dt);
+        fi0 += f.force[0];
+        fi1 += f.force[1];
+        fi2 += f.force[2];
+        force[3 * j] -= f.force[0];
+        force[3 * j + 1] -= f.force[1];
+        force[3 * j + 2] -= f.force[2];
+        if constexpr (integrates_rotation) {
+          const Vec3 arm_torque = g.normal.cross(f.tangential);
+          ti0 += ri * arm_torque[0];
+          ti1 += ri * arm_torque[1];
+          ti2 += ri * arm_torque[2];
+          torque[3 * j] += rj * arm_torque[0];
+          torque[3 * j + 1] += rj * arm_torque[1];
+          torque[3 * j + 2] += rj * arm_torque[2];
+        }
+      }
+      force[3 * i] += fi0;
+      force[3 * i + 1] += fi1;
+      force[3 * i + 2] += fi2;
+      if constexpr (integrates_rotation) {
+        torque[3 * i] += ti0;
+        torque[3 * i + 1] += ti1;
+        torque[3 * i + 2] += ti2;
+      }
+    }
+    return contacts;
+  }
+
+  // Pass B: the contact law for block contacts [0, n). Outputs the force on i (fx, fy, fz)
+  // and n x F_t (tx, ty, tz; torque on i is R_i n x F_t, on j R_j n x F_t).
+  FLUIDBED_DEM_KERNEL_OPTIONS static void evaluate_block(const Inputs& in, Block& block, std::size_t n) {
+    const ContactModel model = *in.model;
+    const real* v = in.velocity;
+    const real* w = in.angular_velocity;
+    const real* radius = in.radius;
+    const real* mass = in.mass;
+    const std::int32_t* material = in.material;
+    const Coefficients* coefficients = in.coefficients;
+    const int materials = in.materials;
+    const bool single = in.single_material;
+    real* history_base = nullptr;
+    if constexpr (has_history) history_base = in.history;
+    const real dt = in.dt;
+    const std::int32_t* bi = block.i.data();
+    const std::int32_t* bj = block.j.data();
+    const std::int32_t* bk = block.k.data();
+    const real* dx = block.dx.data();
+    const real* dy = block.dy.data();
+    const real* dz = block.dz.data();
+    const real* dist2 = block.dist2.data();
+    real* fx = block.fx.data();
+    real* fy = block.fy.data();
+    real* fz = block.fz.data();
+    real* tx = block.tx.data();
+    real* ty = block.ty.data();
+    real* tz = block.tz.data();
+    // Plain reals and 32-bit indices only: GCC 12 vectorises this body (gathers, scatters to
+    // the history, masked selects) but not one built from Eigen objects.
+    // By-value captures (a by-reference capture makes every pointer a memory load the stores
+    // might alias) and history copied through index arithmetic (GCC gathers base[index]).
+    auto body = [=](std::size_t c, const Coefficients& coefficient) FLUIDBED_DEM_INLINE_LAMBDA {
+      const int i = bi[c], j = bj[c];
+      const real ri = radius[i], rj = radius[j];
+      const real rsum = ri + rj;
+      const real dist = std::sqrt(dist2[c]);
+      contact::PairLane g;
+      g.normal[0] = dx[c] / dist;
+      g.normal[1] = dy[c] / dist;
+      g.normal[2] = dz[c] / dist;
+      g.overlap = rsum - dist;
+      g.effective_radius = ri * rj / rsum;
+      const real mi = mass[i], mj = mass[j];
+      g.effective_mass = mi * mj / (mi + mj);
+      for (int a = 0; a < 3; ++a) g.contact_velocity[a] = v[3 * i + a] - v[3 * j + a];
+      if constexpr (integrates_rotation) {
+        contact::Real3 spin;
+        for (int a = 0; a < 3; ++a) spin[a] = ri * w[3 * i + a] + rj * w[3 * j + a];
+        g.contact_velocity[0] += spin[1] * g.normal[2] - spin[2] * g.normal[1];
+        g.contact_velocity[1] += spin[2] * g.normal[0] - spin[0] * g.normal[2];
+        g.contact_velocity[2] += spin[0] * g.normal[1] - spin[1] * g.normal[0];
+      }
+      contact::Real3 xi{{0.0, 0.0, 0.0}};
+      const int h = history_size * bk[c];
+      if constexpr (has_history)
+        for (int a = 0; a < 3; ++a) xi[a] = history_base[h + a];
+      const contact::LaneForce f = model.evaluate_lane(g, coefficient, xi, dt);
+      if constexpr (has_history)
+        for (int a = 0; a < 3; ++a) history_base[h + a] = xi[a];
+      fx[c] = f.force[0];
+      fy[c] = f.force[1];
+      fz[c] = f.force[2];
+      if constexpr (integrates_rotation) {
+        const contact::Real3& t = f.tangential;
+        tx[c] = g.normal[1] * t[2] - g.normal[2] * t[1];
+        ty[c] = g.normal[2] * t[0] - g.normal[0] * t[2];
+        tz[c] = g.normal[0] * t[1] - g.normal[1] * t[0];
+      }
+    };
+    if (single) {
+      const Coefficients coefficient = coefficients[0];
+#if defined(_OPENMP) && defined(__NO_MATH_ERRNO__)  // else sqrt blocks it (clang: -Wpass-failed)
+#pragma omp simd
+#endif
+      for (std::size_t c = 0; c < n; ++c) body(c, coefficient);
+    } else {
+      for (std::size_t c = 0; c < n; ++c)
+        body(c, coefficients[static_cast<std::size_t>(material[bi[c]] * materials + material[bj[c]])]);
+    }
+    (void)bk;
+    (void)w;
+    (void)tx;
+    (void)ty;
+    (void)tz;
+  }
+
+
+  // Zeroes a history that is not already zero (most non-touching candidates never touched).
+  static void clear_history_if_set(real* h) {
+#ifdef FLUIDBED_DEM_ALWAYS_CLEAR_HISTORY  // the unconditional stores, kept to measure the skip
+    for (int c = 0; c < history_size; ++c) h[c] = 0.0;
+#else
+    bool set = false;
+    for (int c = 0; c < history_size; ++c) set = set || h[c] != 0.0;
+    if (set)
+      for (int c = 0; c < history_size; ++c) h[c] = 0.0;
+#endif
+  }
+
+};
+
+}  // namespace fluidbed::scene
