@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   opt.add_int("seed", 1, "random seed of the initial placement", 0);
   opt.add_real("settle-gravity-factor", 30.0, "-", "temporary gravity multiplier while settling (SPEC §14)", 1.0, 1000.0);
   opt.add_real("settle-restitution", 0.3, "-", "temporary restitution while settling", 1e-3, 1.0);
+  opt.add_flag("no-expand", "fluidize the settled packing as it is (no vertical dilation to the drag law's fluidized voidage)");
   opt.add_int("threads", 2, "OpenMP threads", 1, 256);
   opt.add_int("vtk-every", 0, "steps between VTK snapshots while recording (0: start and end only)", 0);
   opt.add_string("out", "sound_wave_out", "output folder");
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
     config.settle_restitution = opt.real("settle-restitution");
     config.threads = static_cast<int>(opt.integer("threads"));
     config.check_dt = !opt.flag("unchecked-dt");
+    config.expand_to_fluidized = !opt.flag("no-expand");
     config.validate();
 #ifdef _OPENMP
     omp_set_num_threads(static_cast<int>(opt.integer("threads")));
@@ -111,6 +113,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<Scene> scene;
     scene::SoundWaveBed<>::FluidizeResult fluidized;  // filled by the fluidize stage (not on a restart after it)
     bool have_fluidize_stage = false;
+    scene::SoundWaveBed<>::Expansion expansion;  // the expand stage (not on a restart after it)
+    bool have_expansion = false;
     // A gas-on stage stopped by a run-time guard (DEM or coupled) leaves its last state behind
     // as gas_aborted.vtk / particles_aborted.vtk before the error is reported.
     auto run_guarded = [&](const auto& stage) {
@@ -140,7 +144,8 @@ int main(int argc, char** argv) {
       } else {
         settled = examples::load_particles(restart);
       }
-      scene = study.make_scene(settled);
+      scene = study.make_scene(study.expand(settled, &expansion));
+      have_expansion = true;
       run_guarded([&] { fluidized = study.fluidize(*scene, progress); });
       have_fluidize_stage = true;
       scene::save_checkpoint(*scene, (out / "fluidized_checkpoint.bin").string(), "fluidized");
@@ -161,7 +166,8 @@ int main(int argc, char** argv) {
     examples::write_snapshot(out, "final", *scene, study.grid());
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     examples::RunFacts facts{bed, fluidized_drop, bed_weight, fluidized_velocity, have_fluidize_stage, fluidized.time,
-                             fluidized.steady, wall, scene->step_count(), static_cast<Index>(scene->particles().size())};
+                             fluidized.steady, have_expansion, expansion.settled_voidage, expansion.target_voidage,
+                             expansion.dilation, wall, scene->step_count(), static_cast<Index>(scene->particles().size())};
     return examples::report(out, config, probes, facts, opt) ? 0 : 3;
   } catch (const RunAborted& e) {  // the run went unstable: exit 4
     std::fprintf(stderr, "sound_wave_bed: %s\n", e.what());

@@ -71,6 +71,10 @@ struct RunFacts {
   bool fluidize_ran = false;    // false on a restart from the fluidized checkpoint
   real fluidize_time = 0.0;     // [s] gas-on time of the fluidize stage
   bool fluidize_steady = false; // the stage's criterion was met before fluidize_time
+  bool expand_ran = false;      // false on a restart from the fluidized checkpoint
+  real settled_voidage = 0.0;   // [-] bulk voidage of the settled bed
+  real target_voidage = 0.0;    // [-] fluidized voidage of the drag law at the inlet velocity
+  real dilation = 1.0;          // [-] vertical stretch of the expand stage
   double wall_seconds = 0.0;
   long long steps = 0;          // coupled steps (fluidize + record)
   Index particles = 0;
@@ -86,6 +90,10 @@ inline io::Json fluidized_json(const RunFacts& facts) {
     j.set("time_s", facts.fluidize_time);
     j.set("steady", facts.fluidize_steady);
   }
+  if (facts.expand_ran)
+    j.set("expansion", io::Json::object({{"settled_voidage", facts.settled_voidage},
+                                         {"target_voidage", facts.target_voidage},
+                                         {"vertical_dilation", facts.dilation}}));
   return j;
 }
 
@@ -131,6 +139,8 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
   // The paper's u_s = 2 omega h / pi uses the bed's geometric height; the fit's h (where the
   // pressure mode's node sits) is lower when the top of the bed is loose. Both are reported.
   const real speed_measured_height = 2.0 * e.omega.value * facts.bed.height / pi;
+  // Drag damping lowers omega below u_s k (SPEC §2's damped wave equation): the undamped estimate.
+  const real speed_undamped = analysis::speed_from_damped_frequency(e.omega.value, e.damping_time.value, facts.bed.height);
   // SPEC §12.3's reference: the linear two-phase theory at the bed's voidage and height.
   const auto theory_measured = scene::linear_theory_mode(config, facts.bed.voidage, facts.bed.height);
   const auto theory_fitted = scene::linear_theory_mode(config, facts.bed.voidage, e.bed_height.value);
@@ -146,6 +156,7 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
        {"omega_rad_s", e.omega.value},
        {"speed_of_sound_m_s", io::Json::object({{"from_omega", e.speed_from_omega.value},
                                                {"from_omega_measured_height", speed_measured_height},
+                                               {"from_omega_and_tau_measured_height", speed_undamped},
                                                {"from_eq22", e.speed_from_eq22.value},
                                                {"theory_eq2", e.speed_theory_eq2}})},
        {"linear_theory", io::Json::object({{"omega_rad_s", theory_measured.omega},
@@ -170,11 +181,14 @@ inline bool report(const std::filesystem::path& out, const scene::SoundWaveConfi
               (long long)facts.particles, e.bed_height.value, facts.bed.voidage);
   std::printf("  omega = %.1f rad/s, tau = %.5f s, P0 = %.1f Pa, Up0 = %.4f m/s\n", e.omega.value, e.damping_time.value,
               e.pressure_amplitude.value, e.velocity_amplitude.value);
-  std::printf("  speed of sound: from omega %.2f m/s (fitted h), %.2f m/s (measured h %.4f m), eq. 22 %.2f m/s, "
-              "eq. 2 theory %.2f m/s\n", e.speed_from_omega.value, speed_measured_height, facts.bed.height,
-              e.speed_from_eq22.value, e.speed_theory_eq2);
+  std::printf("  speed of sound: from omega %.2f m/s (fitted h), %.2f m/s (measured h %.4f m), from omega and tau "
+              "%.2f m/s (measured h), eq. 22 %.2f m/s, eq. 2 theory %.2f m/s\n", e.speed_from_omega.value,
+              speed_measured_height, facts.bed.height, speed_undamped, e.speed_from_eq22.value, e.speed_theory_eq2);
   std::printf("  linear theory (SPEC 12.3) at eps %.4f: omega %.1f rad/s (measured h), %.1f rad/s (fitted h)\n",
               facts.bed.voidage, theory_measured.omega, theory_fitted.omega);
+  if (facts.expand_ran)
+    std::printf("  expanded: settled eps %.4f -> %.4f (fluidized voidage of the drag law), vertical dilation %.4f\n",
+                facts.settled_voidage, facts.target_voidage, facts.dilation);
   std::printf("  fluidized: dp/W = %.3f, mean particle v_y %.2e m/s", facts.pressure_drop / facts.bed_weight,
               facts.mean_velocity_y);
   if (facts.fluidize_ran)

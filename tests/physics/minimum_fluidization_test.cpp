@@ -58,6 +58,12 @@ TEST_CASE("U_mf table of SPEC §11 for four drag laws (d 150 um, rho_p 1000)", "
   // Table 1's 0.0085 m/s: Ergun needs eps_mf = 0.3975, Beetstra 0.4187 (printed to 4 decimals).
   CHECK(std::fabs(voidage_for(drag::Ergun{}, 0.0085, fc) - 0.3975) <= 5e-5);
   CHECK(std::fabs(voidage_for(drag::Beetstra{}, 0.0085, fc) - 0.4187) <= 5e-5);
+  // fluidized_voidage is the same inverse: SPEC §11's homogeneous expansion at 1.1 U_mf with
+  // Beetstra, eps = 0.430 (printed to 3 decimals), and the Table 1 pair above.
+  CHECK(std::fabs(fluidized_voidage(drag::Beetstra{}, 1.1 * 0.0085, fc) - 0.430) <= 5e-4);
+  CHECK(std::fabs(fluidized_voidage(drag::Ergun{}, 0.0085, fc) - 0.3975) <= 5e-5);
+  CHECK_THROWS_WITH(fluidized_voidage(drag::Beetstra{}, 1e-5, fc), Catch::Matchers::Contains("superficial velocity"));
+  CHECK_THROWS_AS(fluidized_voidage(drag::Beetstra{}, 5.0, fc), InvalidParameter);  // above v_t: no bed
   // Homogeneous expansion at 1.1 U_mf with Beetstra: eps = 0.430 (SPEC §1, §11).
   CHECK(std::fabs(voidage_for(drag::Beetstra{}, 1.1 * 0.0085, fc) - 0.430) <= 5e-4);
 }

@@ -1,6 +1,7 @@
 // The sound-wave study's stages on a tiny bed (CI size): settle, fluidize, lift, record. The bed
 // is too short for a resolved standing wave, so this checks the pipeline's physics invariants;
 // the quick case (tagged [long]) checks the wave itself against eq. 2.
+#include <fluidbed/analysis/sound_speed.hpp>
 #include <fluidbed/analysis/sound_wave_summary.hpp>
 #include <fluidbed/analysis/standing_wave_fit.hpp>
 #include <fluidbed/scene/bed_measures.hpp>
@@ -28,7 +29,27 @@ TEST_CASE("sound-wave pipeline on a tiny bed: fluidized pressure drop, lift dist
   scene::SoundWaveBed<> study(config);
   io::Progress quiet(false);
   const particles::ParticleStore settled = study.settle(quiet);
-  auto scene = study.make_scene(settled);
+  // The expand stage stretches the settled packing vertically to the drag law's fluidized voidage:
+  // the bulk voidage lands on the target (to the 2-diameter slab sampling of bed_measures.hpp:
+  // 0.01), x and z stay, and no pair comes closer (a stretch only opens gaps).
+  scene::SoundWaveBed<>::Expansion expansion;
+  const particles::ParticleStore expanded = study.expand(settled, &expansion);
+  INFO("settled eps " << expansion.settled_voidage << " -> target " << expansion.target_voidage << ", dilation "
+                      << expansion.dilation);
+  REQUIRE(expansion.target_voidage > expansion.settled_voidage);
+  CHECK(expansion.dilation == Approx((1.0 - expansion.settled_voidage) / (1.0 - expansion.target_voidage)));
+  CHECK(scene::summarize_bed(expanded, study.domain()).voidage == Approx(expansion.target_voidage).margin(0.01));
+  CHECK((expanded.position.row(0).array() == settled.position.row(0).array()).all());
+  CHECK((expanded.position.row(2).array() == settled.position.row(2).array()).all());
+  const auto min_gap = [](const particles::ParticleStore& p) {
+    real gap = 1.0;
+    for (Index i = 0; i < p.size(); ++i)
+      for (Index j = i + 1; j < p.size(); ++j)
+        gap = std::min(gap, (p.position.col(i) - p.position.col(j)).norm() - p.radius(i) - p.radius(j));
+    return gap;
+  };
+  CHECK(min_gap(expanded) >= min_gap(settled));
+  auto scene = study.make_scene(expanded);
   const real gas_mass_0 = scene->gas().total_mass();
   const auto fluidized = study.fluidize(*scene, quiet);
   // steady_tolerance 0: the stage runs its full time and reports the last window's mean.
@@ -61,17 +82,21 @@ TEST_CASE("sound-wave pipeline on a tiny bed: fluidized pressure drop, lift dist
   CHECK(vy < 0.0);
 }
 
-// The default quick case end to end (about 5-10 CPU minutes, so [long]): the standing wave's
-// frequency gives u_s = 2 omega h / pi with h the bed's measured height (the paper's estimator),
-// within 5 % of eq. 2 at the bed's own voidage (issue 5's target: the linear two-phase theory of
-// SPEC §3.3 puts consistent model A within 0.2 % of eq. 2; 5 % allows the bed's loose top and
-// voidage profile), and the impedance P0/Up0 within 15 % of rho_m u_s (SPEC §12.3).
+// The default quick case end to end (about 5-10 CPU minutes, so [long]). Targets (issue 5, SPEC
+// §12.3): omega within 5 % of the linear two-phase theory at the bed's measured height and voidage
+// (SPEC: "expect agreement within about 5 %"; contacts and AB3 add damping the theory lacks);
+// the speed of sound within 5 % of eq. 2 at the bed's voidage, estimated from omega and tau
+// (analysis::speed_from_damped_frequency: drag damping lowers omega below u_s k, by 4-6 % at this
+// bed's omega tau ~ 3, so the paper's 2 omega h / pi is reported but not held to 5 %); and the
+// impedance P0/Up0 within 15 % of rho_m u_s (SPEC §12.3).
 TEST_CASE("sound-wave quick case: speed of sound and impedance against eq. 2", "[physics][sound_wave][long]") {
   const scene::SoundWaveConfig config = scene::SoundWaveConfig::for_case("quick");
   scene::SoundWaveBed<> study(config);
   io::Progress quiet(false);
-  auto scene = study.make_scene(study.settle(quiet));
-  study.fluidize(*scene, quiet);
+  auto scene = study.make_scene(study.expand(study.settle(quiet)));
+  const auto fluidized = study.fluidize(*scene, quiet);
+  // Expanded to the fluidized voidage, the gas carries the bed (SPEC §11) within the stage's criterion.
+  CHECK(fluidized.weight_ratio == Approx(1.0).epsilon(config.weight_tolerance));
   const scene::BedSummary bed = scene::summarize_bed(scene->particles(), study.domain());
   study.lift(*scene);
   const auto probes = study.record(*scene, quiet);
@@ -83,9 +108,14 @@ TEST_CASE("sound-wave quick case: speed of sound and impedance against eq. 2", "
   options.height_guess = bed.height;
   const auto fit = analysis::fit_standing_wave(pressure, velocity, options);
   const auto e = analysis::estimate_sound_wave(fit, scene::bed_properties(config, bed.voidage));
-  const real from_omega = 2.0 * e.omega.value * bed.height / pi;
-  INFO("h " << bed.height << " m, eps " << bed.voidage << ", omega " << e.omega.value << " rad/s, u_s " << from_omega
-            << " m/s vs eq. 2 " << e.speed_theory_eq2 << " m/s, impedance ratio " << e.impedance_ratio);
-  CHECK(from_omega == Approx(e.speed_theory_eq2).epsilon(0.05));
+  const real from_omega = analysis::speed_from_frequency(e.omega.value, bed.height);
+  const real undamped = analysis::speed_from_damped_frequency(e.omega.value, e.damping_time.value, bed.height);
+  const auto theory = scene::linear_theory_mode(config, bed.voidage, bed.height);
+  INFO("h " << bed.height << " m, eps " << bed.voidage << ", omega " << e.omega.value << " rad/s (theory " << theory.omega
+            << "), tau " << e.damping_time.value << " s (theory " << theory.damping_time << "), u_s " << from_omega
+            << " m/s from omega, " << undamped << " from omega and tau, eq. 2 " << e.speed_theory_eq2
+            << " m/s, impedance ratio " << e.impedance_ratio);
+  CHECK(e.omega.value == Approx(theory.omega).epsilon(0.05));
+  CHECK(undamped == Approx(e.speed_theory_eq2).epsilon(0.05));
   CHECK(e.impedance_ratio == Approx(1.0).epsilon(0.15));
 }

@@ -99,6 +99,17 @@ inline real speed_from_frequency(real omega, real bed_height) {
   return 2.0 * omega * bed_height / pi;
 }
 
+// The same for a damped standing wave: in the damped wave equation p_tt = u_s^2 p_yy + D p_yyt
+// (SPEC §2) the mode cos(k y) e^{-t/tau} cos(omega t) has omega^2 + 1/tau^2 = (u_s k)^2, so
+// u_s = (2 h / pi) sqrt(omega^2 + tau^-2). The paper's 2 omega h / pi is low by the factor
+// sqrt(1 - 1/(omega_0 tau)^2): 5 % at omega tau = 3 (a 50 mm bed fluidized at eps 0.43).
+inline real speed_from_damped_frequency(real omega, real damping_time, real bed_height) {
+  require_positive("angular frequency", omega);
+  require_positive("damping time", damping_time);
+  require_positive("bed height", bed_height);
+  return 2.0 * bed_height / pi * std::hypot(omega, 1.0 / damping_time);
+}
+
 // Inverse: the quarter-wave angular frequency of a bed of height h, omega = pi u_s / (2 h).
 inline real quarter_wave_frequency(real speed, real bed_height) {
   require_positive("speed of sound", speed);

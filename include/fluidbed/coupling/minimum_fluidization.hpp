@@ -3,6 +3,7 @@
 //   U_mf (superficial):  beta(eps, Re) U / eps^2 = (1 - eps)(rho_p - rho_g) g,  Re = rho_g d U / mu
 //     (model A force balance of a bed at rest: drag per unit volume beta (u - v) with u = U/eps
 //      carries the fraction eps of the buoyant weight, SPEC §3.1 and §11)
+//   fluidized voidage:  the eps whose U_mf is a given U (homogeneous expansion)
 //   v_t (single sphere, eps = 1):  3 pi mu d F(1, Re) v_t = (rho_p - rho_g) V_p g,  Re = rho_g d v_t / mu
 // Units SI; velocities positive. Tested in tests/physics/minimum_fluidization_test.cpp (SPEC §11
 // U_mf table) and tests/physics/terminal_velocity_test.cpp (SPEC §11 terminal velocities).
@@ -13,6 +14,7 @@
 #include <fluidbed/core/types.hpp>
 
 #include <cmath>
+#include <sstream>
 
 namespace fluidbed::coupling {
 
@@ -87,6 +89,26 @@ real minimum_fluidization_velocity(const Law& law, real eps, const FluidizationC
   };
   const real hi = detail::bracket_above(excess, 1e-6);
   return detail::bracketed_root(excess, 0.0, hi);
+}
+
+// Voidage [-] of a bed expanded homogeneously by the superficial velocity U [m s^-1]: the eps at
+// which U is the minimum fluidization velocity (U_mf(eps) = U; U_mf grows with eps). SPEC §11:
+// Beetstra at 1.1 x 0.0085 m/s gives 0.430. Searched on [eps_min, eps_max]; a U outside
+// [U_mf(eps_min), U_mf(eps_max)] throws, naming the range.
+template <class Law>
+real fluidized_voidage(const Law& law, real U, const FluidizationCase& c, real eps_min = 0.2, real eps_max = 0.99) {
+  require_positive("superficial velocity", U);
+  require_in_range("eps_min", eps_min, 0.0, 1.0, false, false);
+  require_in_range("eps_max", eps_max, eps_min, 1.0, false, false);
+  auto excess = [&](real eps) { return minimum_fluidization_velocity(law, eps, c) - U; };
+  const real lo = excess(eps_min) + U, hi = excess(eps_max) + U;
+  if (!(U > lo && U < hi)) {
+    std::ostringstream range;
+    range.precision(6);
+    range << "(" << lo << ", " << hi << ") m/s, the U_mf of voidages " << eps_min << " to " << eps_max;
+    throw InvalidParameter("superficial velocity", U, range.str());
+  }
+  return detail::bracketed_root(excess, eps_min, eps_max);
 }
 
 // Terminal settling velocity v_t [m s^-1] of an isolated sphere (eps = 1), model A buoyancy.

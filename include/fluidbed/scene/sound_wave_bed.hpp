@@ -1,5 +1,6 @@
 // The paper's sound-wave study as stages (Khawaja et al. §3; SPEC §12.3, §14):
 //   settle    particles on a lattice settled under gravity, gas off (bed_builder.hpp)
+//   expand    the settled bed stretched vertically to the drag law's fluidized voidage (expand())
 //   fluidize  gas on: the inlet superficial velocity ramped (eq. 14) to velocity_factor x U_mf and
 //             held; free-slip side walls, Riemann-invariant outlet at the ambient pressure on top
 //   lift      every particle raised by `lift` and released; by default the gas keeps its
@@ -20,10 +21,12 @@
 #include <fluidbed/analysis/linear_wave_theory.hpp>
 #include <fluidbed/analysis/probe_series.hpp>
 #include <fluidbed/analysis/sound_wave_summary.hpp>
+#include <fluidbed/coupling/minimum_fluidization.hpp>
 #include <fluidbed/drag/beetstra.hpp>
 #include <fluidbed/fluid/gas_solver.hpp>
 #include <fluidbed/io/progress.hpp>
 #include <fluidbed/scene/bed_builder.hpp>
+#include <fluidbed/scene/bed_measures.hpp>
 #include <fluidbed/scene/coupled_scene.hpp>
 #include <fluidbed/scene/recipes.hpp>
 #include <fluidbed/voidage/exact_overlap.hpp>
@@ -73,6 +76,7 @@ struct SoundWaveConfig {
   real dt = 3.25e-7;                    // [s]
   std::uint64_t seed = 1;
   real settle_gravity_factor = 30.0, settle_restitution = 0.3;
+  bool expand_to_fluidized = true;      // dilate the settled bed to the drag law's fluidized voidage (see expand)
   bool check_dt = true;                 // false: skip the set-up dt guards of the coupled scene
                                         // (contact/Rayleigh time, drag relaxation; experiments only)
   int threads = 1;                      // OpenMP chunks of the DEM force loops (0: all available)
@@ -224,6 +228,46 @@ class SoundWaveBed {
     bed.restitution = config_.settle_restitution;
     bed.threads = config_.threads;
     return build_settled_bed<Recipe>(bed, progress, report);
+  }
+
+  // Stage 1b: the settled bed dilated vertically about the floor to the voidage at which the
+  // recipe's drag law carries the bed at the inlet velocity (coupling::fluidized_voidage; SPEC
+  // §11: Beetstra at 1.1 U_mf gives 0.430): y -> y0 + s (y - y0), s = (1 - eps_settled)/(1 - eps_f),
+  // with eps_settled the bulk voidage (bed_measures.hpp). Why: a settled packing (eps ~0.37 here)
+  // is denser than the fluidized bed, and at 1.1 U_mf it expands only at the drag-limited rate of
+  // a few mm/s (measured: 2.9 mm/s at the top of the quick bed after 20 ms, dp = 1.43 W), so
+  // reaching the fluidized state from it takes ~1 s of gas time. A vertical dilation only opens
+  // gaps (no pair comes closer), keeps the packing's lateral structure, and the gas ramp then
+  // finds a bed it carries; the fluidize stage checks dp = W. No dilation when the settled bed is
+  // already at least as loose, or with expand_to_fluidized = false.
+  struct Expansion {
+    real settled_voidage = 0.0;  // [-] bulk voidage of the settled bed
+    real target_voidage = 0.0;   // [-] fluidized voidage at the inlet velocity
+    real dilation = 1.0;         // [-] the vertical stretch s applied
+  };
+  particles::ParticleStore expand(particles::ParticleStore bed, Expansion* report = nullptr) const {
+    Expansion e;
+    e.settled_voidage = summarize_bed(bed, domain_).voidage;
+    e.target_voidage = e.settled_voidage;
+    if (config_.expand_to_fluidized && config_.inlet_velocity() > 0.0) {
+      coupling::FluidizationCase fc;
+      fc.gas_density = config_.gas_density;
+      fc.viscosity = config_.viscosity;
+      fc.particle_density = config_.material.density;
+      fc.diameter = config_.mean_diameter;
+      e.target_voidage = coupling::fluidized_voidage(typename Recipe::drag_law{}, config_.inlet_velocity(), fc);
+    }
+    if (e.target_voidage > e.settled_voidage) e.dilation = (1.0 - e.settled_voidage) / (1.0 - e.target_voidage);
+    const real floor = domain_.lower[1];
+    for (Index i = 0; i < bed.size(); ++i) {
+      bed.position(1, i) = floor + e.dilation * (bed.position(1, i) - floor);
+      if (bed.position(1, i) + bed.radius(i) > domain_.upper[1])
+        throw InvalidParameter("particles", static_cast<double>(bed.size()),
+                               "few enough that the bed expanded to eps " + std::to_string(e.target_voidage) +
+                                   " fits the domain height (raise cells_y)");
+    }
+    if (report) *report = e;
+    return bed;
   }
 
   // The coupled scene on a settled bed, gas in hydrostatic balance at the ambient pressure on top.

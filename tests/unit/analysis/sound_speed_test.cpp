@@ -76,3 +76,16 @@ TEST_CASE("speeds from the fitted wave reproduce SPEC §10.2 (Table 3 inputs)", 
   CHECK_THROWS_AS(speed_from_frequency(-1.0, 0.1), InvalidParameter);
   CHECK_THROWS_AS(speed_from_impedance(1.0, 0.0, 0.4, 1000.0), InvalidParameter);
 }
+
+TEST_CASE("the damped-wave estimator recovers u_s from omega and tau of the damped wave equation", "[analysis][sound_speed]") {
+  // p_tt = u_s^2 p_yy + D p_yyt, mode cos(k y): s^2 + D k^2 s + (u_s k)^2 = 0, so
+  // s = -D k^2/2 +- i sqrt((u_s k)^2 - (D k^2/2)^2): omega and tau from the roots, u_s back to round-off.
+  const double us = 19.87, h = 0.0498, k = pi / (2.0 * h);
+  for (double D : {0.0, 0.2, 0.6, 1.1}) {  // [m^2/s]: D k^2/2 from 0 to 0.87 u_s k (omega tau from inf to 0.6)
+    const double decay = 0.5 * D * k * k, omega = std::sqrt(us * us * k * k - decay * decay);
+    const double tau = decay > 0.0 ? 1.0 / decay : 1e300;
+    CHECK_THAT(speed_from_damped_frequency(omega, tau, h), WithinRel(us, 1e-12));
+    CHECK(speed_from_frequency(omega, h) <= us);  // the paper's estimator reads low
+  }
+  CHECK_THROWS_AS(speed_from_damped_frequency(600.0, 0.0, h), InvalidParameter);
+}
