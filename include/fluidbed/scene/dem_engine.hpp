@@ -717,6 +717,8 @@ class DemEngine {
     pair_contacts_ = contacts;
   }
 
+  static constexpr std::size_t wall_prefetch_ahead = 8;  // wall candidates
+
   // Over the wall candidates; chunk t takes those of its particles, so a particle's wall forces
   // are added by one thread in list order (bit-identical for any `threads`).
   void wall_loop() {
@@ -742,6 +744,16 @@ class DemEngine {
       std::size_t k = static_cast<std::size_t>(std::lower_bound(owner, owner + count, lo) - owner);
       for (; k < count && owner[k] < hi; ++k) {
         const std::int32_t i = owner[k];
+        // Particles near a wall are spread over the whole store: request the lines of the
+        // candidate wall_prefetch_ahead on (docs/performance.md).
+        const std::int32_t later = owner[k + wall_prefetch_ahead < count ? k + wall_prefetch_ahead : k];
+        FLUIDBED_DEM_PREFETCH(x + 3 * later, 0);
+        FLUIDBED_DEM_PREFETCH(v + 3 * later, 0);
+        FLUIDBED_DEM_PREFETCH(force + 3 * later, 1);
+        if constexpr (integrates_rotation) {
+          FLUIDBED_DEM_PREFETCH(w + 3 * later, 0);
+          FLUIDBED_DEM_PREFETCH(torque + 3 * later, 1);
+        }
         const auto& wall = walls_[static_cast<std::size_t>(which[k])];
         const Vec3 xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
         real* history = nullptr;

@@ -9,6 +9,7 @@
 //     A. every candidate: separation, contact test and a branch-free append to the block's
 //        contact list; the per-candidate `touching` flag says whether the history may be
 //        non-zero, so a contact that ended is zeroed without reading its history;
+//     (between A and B the lines of the block's contacts are prefetched)
 //     B. every contact of the block: the contact law on plain reals, which GCC vectorises
 //        (gathers, scatters to the history, masked selects) when sqrt need not set errno;
 //     C. forces and torques added in the candidate order of the single pass.
@@ -31,6 +32,14 @@
 #define FLUIDBED_DEM_INLINE_LAMBDA __attribute__((always_inline))
 #else
 #define FLUIDBED_DEM_INLINE_LAMBDA
+#endif
+// Before pass B the kernel requests the lines passes B and C will gather or write (v, w,
+// history, force, torque of the block's contacts): pass B's gathers are the first touch of
+// those lines in a step and stalled on the misses (docs/performance.md).
+#if defined(__GNUC__) || defined(__clang__)
+#define FLUIDBED_DEM_PREFETCH(address, for_write) __builtin_prefetch((address), (for_write), 3)
+#else
+#define FLUIDBED_DEM_PREFETCH(address, for_write) ((void)0)
 #endif
 // sqrt that need not set errno is what lets GCC vectorise the pair kernel (and drop a branch
 // per sqrt); the kernel's arguments are never negative, so no errno is lost.
@@ -109,6 +118,8 @@ class PairForceKernel {
     const std::int32_t* __restrict nb = in.neighbors;
     const real* __restrict x = in.position;
     const real* __restrict radius = in.radius;
+    const real* __restrict v = in.velocity;
+    const real* __restrict w = in.angular_velocity;
     std::uint8_t* __restrict touching = nullptr;
     real* __restrict history = nullptr;
     if constexpr (has_history) {
@@ -140,6 +151,8 @@ class PairForceKernel {
         if (k_end > k_limit) break;
         const real xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
         const real ri = radius[i];
+        FLUIDBED_DEM_PREFETCH(v + 3 * i, 0);
+        if constexpr (integrates_rotation) FLUIDBED_DEM_PREFETCH(w + 3 * i, 0);
         for (Index k = k_begin; k < k_end; ++k) {
           const std::int32_t j = nb[k];
           Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);
@@ -167,6 +180,13 @@ class PairForceKernel {
         }
       }
       contacts += static_cast<Index>(n);
+      for (std::size_t c = 0; c < n; ++c) {
+        FLUIDBED_DEM_PREFETCH(v + 3 * bj[c], 0);
+        if constexpr (integrates_rotation) FLUIDBED_DEM_PREFETCH(w + 3 * bj[c], 0);
+        if constexpr (has_history) FLUIDBED_DEM_PREFETCH(history + history_size * bk[c], 1);
+        FLUIDBED_DEM_PREFETCH(force + 3 * bj[c], 1);
+        if constexpr (integrates_rotation) FLUIDBED_DEM_PREFETCH(torque + 3 * bj[c], 1);
+      }
       evaluate_block(in, block, n);  // pass B
       // Pass C, contact by contact; a particle's contacts are consecutive.
       const real* __restrict fx = block.fx.data();
