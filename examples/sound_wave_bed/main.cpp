@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   opt.add_string("lift-gas", "keep-conserved", "what the gas keeps across the lift: its conserved state (eps rho, eps rho u; "
                  "SPEC 3.1) or its pressure and velocity per cell", {"keep-conserved", "keep-pressure"});
   opt.add_real("record-time", 0.0, "s", "recording time after the release (0: the case's)", 0.0, 100.0);
-  opt.add_int("voidage-every", 0, "rebuild the voidage every k steps (0: the case's; quick 10, cases 1-4 1)", 0, 1000);
+  opt.add_int("voidage-every", 10, "rebuild the voidage every k steps (1: every step, 1.4x the CPU for < 0.05 % in omega)", 1, 1000);
   opt.add_real("steady-tolerance", 0.01, "-", "fluidized once 1 ms means of the pressure drop change less than this (0: full fluidize-time)", 0.0, 1.0);
   opt.add_real("weight-tolerance", 0.05, "-", "fluidized only once the pressure drop carries at least (1 - this) x the bed's weight", 0.0, 1.0);
   opt.add_int("probe-every", 20, "steps between probe samples", 1, 1000000);
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     config.ramp_time = opt.real("ramp-time");
     config.fluidize_time = opt.real("fluidize-time");
     config.lift = opt.real("lift");
-    if (opt.integer("voidage-every") > 0) config.voidage_every = static_cast<int>(opt.integer("voidage-every"));
+    config.voidage_every = static_cast<int>(opt.integer("voidage-every"));
     config.steady_tolerance = opt.real("steady-tolerance");
     config.weight_tolerance = opt.real("weight-tolerance");
     config.lift_gas = opt.string("lift-gas") == "keep-conserved" ? scene::LiftGas::keep_conserved : scene::LiftGas::keep_pressure;

@@ -71,7 +71,8 @@ struct SoundWaveConfig {
   real lift = 1.5e-3;                   // [m]
   LiftGas lift_gas = LiftGas::keep_conserved;  // what the gas keeps across the lift (see above)
   real record_time = 0.02;              // [s] after the release
-  int voidage_every = 10;               // rebuild the voidage weights every k steps (cases 1-4: 1)
+  int voidage_every = 10;               // rebuild the voidage weights every k steps (every case; 1 moves
+                                        // omega by < 0.05 % and costs 1.4x CPU, docs/performance.md)
   int probe_every = 20;                 // steps between probe samples
   real dt = 3.25e-7;                    // [s]
   std::uint64_t seed = 1;
@@ -98,7 +99,6 @@ struct SoundWaveConfig {
         c.cells_y = rows[k];
         c.cells_x = 12;
         c.periodic_x = false;
-        c.voidage_every = 1;
         c.record_time = 0.03 + 0.02 * k;  // taller beds ring longer (tau grows ~h^2)
         return c;
       }
