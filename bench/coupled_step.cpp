@@ -10,6 +10,8 @@
 // a little), otherwise the bed builder settles --particles from scratch (small runs only:
 // 1.1e5 from scratch takes ~2 h). Prints figures and a final JSON line; never fails on time.
 #include <fluidbed/io/options.hpp>
+
+#include <chrono>
 #include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/scene/sound_wave_bed.hpp>
 
@@ -66,6 +68,7 @@ std::unique_ptr<scene::SoundWaveBed<>::Scene> make_scene(const scene::SoundWaveB
   table.add(config.material);
   Scene::Params params;
   params.dem.dt = config.dt;
+  params.dem.threads = config.threads;
   params.gas.eos.temperature = config.temperature;
   params.gas.eos.gas_constant = config.gas_constant;
   params.gas.viscosity.viscosity = config.viscosity;
@@ -105,7 +108,7 @@ int main(int argc, char** argv) {
   opt.add_string("input", "", "a settled bed to stack upwards when there is no --state (empty: settle from scratch)");
   opt.add_int("steps", 100, "timed steps", 1);
   opt.add_int("warmup", 20, "untimed coupled steps first (gas on)", 0);
-  opt.add_int("threads", 1, "OpenMP threads of the DEM force loops", 1, 256);
+  opt.add_int("threads", 1, "OpenMP threads (DEM force loops, interphase forces)", 1, 256);
   opt.add_int("voidage_every", 1, "rebuild transfer weights every k steps", 1, 1000);
   opt.add_int("rebuild_every", 50, "force a neighbour-list rebuild every k timed steps (0: only when needed)", 0);
   try {
@@ -119,6 +122,7 @@ int main(int argc, char** argv) {
     const Index n = opt.integer("particles");
     scene::SoundWaveConfig config = scene::SoundWaveConfig::for_case("1");
     config.particles = n;
+    config.threads = static_cast<int>(opt.integer("threads"));
     config.cells_y = opt.integer("cells_y") > 0 ? opt.integer("cells_y") : std::max<Index>(20, (208 * n + 53900) / 107800);
     scene::SoundWaveBed<> study(config);
     const Vec3 upper = config.domain_upper();
@@ -155,16 +159,18 @@ int main(int argc, char** argv) {
     scene::DemEngine<scene::SoundWaveRecipe>::Params dem_params;
     dem_params.dt = config.dt;
     dem_params.threads = static_cast<int>(opt.integer("threads"));
-    double dem_only = 0.0, dem_contacts = 0.0;
+    double dem_only = 0.0, dem_only_wall = 0.0, dem_contacts = 0.0;
     {
       scene::DemEngine<scene::SoundWaveRecipe> dem(store, table, study.domain(), dem_params);
       for (long long s = 0; s < opt.integer("warmup"); ++s) dem.step();
       const double d0 = cpu_seconds();
+      const auto w0 = std::chrono::steady_clock::now();
       for (long long s = 0; s < steps; ++s) {
         if (rebuild_every > 0 && s % rebuild_every == 0) dem.invalidate_lists();
         dem.step();
       }
       dem_only = (cpu_seconds() - d0) / double(steps);
+      dem_only_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / double(steps);
       dem_contacts = double(dem.contact_count()) / double(n);
     }
 
@@ -175,11 +181,13 @@ int main(int argc, char** argv) {
     scene->set_timer(&times);
     const Index rebuilds0 = scene->dem().list_rebuilds();
     const double c0 = cpu_seconds();
+    const auto w0 = std::chrono::steady_clock::now();
     for (long long s = 0; s < steps; ++s) {
       if (rebuild_every > 0 && s % rebuild_every == 0) scene->dem().invalidate_lists();
       scene->step();
     }
     const double coupled = (cpu_seconds() - c0) / double(steps);
+    const double coupled_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / double(steps);
     const Index rebuilds = scene->dem().list_rebuilds() - rebuilds0;
     const double contacts = double(scene->dem().contact_count()) / double(n);
     const double dem_part = times.begin + times.begin_rebuild + times.contacts + times.finish;
@@ -206,13 +214,15 @@ int main(int argc, char** argv) {
                 "DEM only %.3f ms/step CPU, ratio %.2f\n",
                 1e3 * coupled, times.total() * ms, dem_part * ms, (times.total() - dem_part) * ms, times.total() / dem_part,
                 1e3 * dem_only, coupled / dem_only);
-    std::printf("{\"bench\": \"coupled_step\", \"particles\": %lld, \"cells\": %lld, \"gas_substeps\": %d, \"steps\": %lld, "
+    std::printf("wall (%lld threads): coupled %.3f ms/step, DEM only %.3f ms/step, ratio %.2f\n", opt.integer("threads"),
+                1e3 * coupled_wall, 1e3 * dem_only_wall, coupled_wall / dem_only_wall);
+    std::printf("{\"bench\": \"coupled_step\", \"coupled_wall_ms_per_step\": %.4f, \"dem_only_wall_ms_per_step\": %.4f, \"particles\": %lld, \"cells\": %lld, \"gas_substeps\": %d, \"steps\": %lld, "
                 "\"rebuilds\": %lld, \"contacts_per_particle\": %.4f, \"coupled_cpu_ms_per_step\": %.4f, "
                 "\"dem_only_cpu_ms_per_step\": %.4f, \"ratio\": %.4f, \"ratio_to_own_dem_parts\": %.4f, \"pre_force_ms\": %.4f, \"pre_force_rebuild_ms\": %.4f, "
                 "\"rebuild_ms_each\": %.4f, \"voidage_ms\": %.4f, \"gas_rates_ms\": %.4f, \"contacts_ms\": %.4f, "
                 "\"interphase_forces_ms\": %.4f, \"gas_substeps_ms\": %.4f, \"integration_ms\": %.4f}\n",
-                (long long)n, (long long)(config.cells_x * config.cells_y), scene->gas_substeps(), steps, (long long)rebuilds,
-                contacts, 1e3 * coupled, 1e3 * dem_only, coupled / dem_only, times.total() / dem_part, times.begin * ms, times.begin_rebuild * ms,
+                1e3 * coupled_wall, 1e3 * dem_only_wall, (long long)n, (long long)(config.cells_x * config.cells_y),
+                scene->gas_substeps(), steps, (long long)rebuilds, contacts, 1e3 * coupled, 1e3 * dem_only, coupled / dem_only, times.total() / dem_part, times.begin * ms, times.begin_rebuild * ms,
                 1e3 * rebuild_cost, times.voidage * ms, times.gas_rates * ms, times.contacts * ms, times.interphase_forces * ms,
                 times.gas_advance * ms, times.finish * ms);
     return 0;

@@ -88,6 +88,12 @@ if(FLUIDBED_BUILD_EXAMPLES)
   add_test(NAME example_sound_wave_bed_abort
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_run_abort.sh $<TARGET_FILE:sound_wave_bed> ${_smoke}/sound_wave_abort)
   set_tests_properties(example_sound_wave_bed_restart example_sound_wave_bed_abort PROPERTIES TIMEOUT 900)
+  # Table 2 case 1 end to end against issue 5's targets (about an hour on 2 cores: label "long",
+  # left out of the default run; ctest -L long -R case1). A second run restarts from the settle.
+  add_test(NAME example_sound_wave_case1
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_sound_wave_case.sh 1 $<TARGET_FILE:sound_wave_bed>
+                   ${_smoke}/sound_wave_case1 --quiet)
+  set_tests_properties(example_sound_wave_case1 PROPERTIES LABELS long TIMEOUT 10800)
   set_tests_properties(example_rejects_unknown_option example_rejects_malformed_number example_rejects_out_of_range
                        PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(example_two_particle_collision example_table6_check example_gas_column_acoustics

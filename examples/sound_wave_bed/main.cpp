@@ -141,6 +141,9 @@ int main(int argc, char** argv) {
       if (restart.empty()) {
         settled = study.settle(progress);
         examples::save_particles((out / "settled_state.bin").string(), settled);
+        // The text state's box has walls on all six faces: written for the walled cases only.
+        if (!study.domain().any_periodic())
+          examples::save_particle_state_text((out / "settled_state.xyzr").string(), settled, study.domain());
       } else {
         settled = examples::load_particles(restart);
       }

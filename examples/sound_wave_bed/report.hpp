@@ -6,6 +6,7 @@
 #include <fluidbed/analysis/sound_wave_summary.hpp>
 #include <fluidbed/io/checkpoint.hpp>
 #include <fluidbed/io/options.hpp>
+#include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/io/vtk.hpp>
 #include <fluidbed/scene/sound_wave_bed.hpp>
 
@@ -32,6 +33,18 @@ inline void save_particles(const std::string& path, const particles::ParticleSto
   w.write("material", p.material);
   w.write("id", p.id);
   w.close();
+}
+
+// The settled bed as a plain-text state (x y z radius, '# box' header; io/particle_state_file.hpp),
+// the input of bench_dem_throughput and of the LIGGGHTS race (bench/peers).
+inline void save_particle_state_text(const std::string& path, const particles::ParticleStore& p,
+                                     const search::Domain& domain) {
+  io::ParticleStateFile s;
+  s.lower = domain.lower;
+  s.upper = domain.upper;
+  s.position = p.position;
+  s.radius = p.radius;
+  io::write_particle_state(path, s);
 }
 
 inline particles::ParticleStore load_particles(const std::string& path) {

@@ -25,7 +25,12 @@
 #include <fluidbed/drag/reynolds.hpp>
 #include <fluidbed/voidage/transfer_weights.hpp>
 
+#include <exception>
 #include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace fluidbed::coupling {
 
@@ -84,9 +89,12 @@ class InterphaseForces {
 
   // Adds the drag and pressure-gradient forces to particle_force (3 x N, N particles) and the
   // drag reaction to cell_force_density (3 x C, C cells); both must be sized and are not zeroed.
+  // The gather and the drag law run particle by particle on up to `threads` OpenMP threads; the
+  // reaction is scattered to the cells afterwards in particle order, so every sum, and the result,
+  // is the same bit for bit whatever the thread count.
   void apply(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
              const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density,
-             ParticleCouplingParts* parts = nullptr) const {
+             ParticleCouplingParts* parts = nullptr, int threads = 1) const {
     gas.validate();
     const Index n = weights.particle_count();
     const Index cells = gas.cell_count();
@@ -103,6 +111,14 @@ class InterphaseForces {
     const Matrix3X& grad_p_c = *gas.pressure_gradient;
     const real mu = gas.viscosity;
     const real inv_cell_volume = 1.0 / gas.cell_volume;
+    drag_.resize(3, n);
+    Index failed = n;
+    std::exception_ptr failure;
+    const bool parallel = threads > 1 && n >= parallel_threshold;
+    (void)parallel;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+#endif
     for (Index p = 0; p < n; ++p) {
       const Index k0 = weights.begin(p), k1 = weights.end(p);
       real solids = 0.0, rho = 0.0;
@@ -120,12 +136,23 @@ class InterphaseForces {
       const real volume = (pi / 6.0) * d * d * d;
       const Vec3 slip = u - particle_velocity.col(p);
       const real re = drag::superficial_reynolds(rho, d, eps, slip.norm(), mu);
-      const real coefficient = 3.0 * pi * mu * d * eps * law_.normalized_drag(eps, re);
+      real normalized = 0.0;
+      try {  // an exception must not leave an OpenMP region: the first particle's is rethrown below
+        normalized = law_.normalized_drag(eps, re);
+      } catch (...) {
+#ifdef _OPENMP
+#pragma omp critical(fluidbed_interphase_failure)
+#endif
+        if (p < failed) {
+          failed = p;
+          failure = std::current_exception();
+        }
+      }
+      const real coefficient = 3.0 * pi * mu * d * eps * normalized;
       const Vec3 f_drag = coefficient * slip;
       const Vec3 f_pressure = -volume * grad_p;
       particle_force.col(p) += f_drag + f_pressure;
-      for (Index k = k0; k < k1; ++k)
-        cell_force_density.col(weights.cell(k)) -= (weights.weight(k) * inv_cell_volume) * f_drag;
+      drag_.col(p) = f_drag;
       if (parts) {
         parts->drag.col(p) = f_drag;
         parts->pressure_gradient.col(p) = f_pressure;
@@ -135,13 +162,21 @@ class InterphaseForces {
         parts->gas_velocity.col(p) = u;
       }
     }
+    if (failure) std::rethrow_exception(failure);
+    for (Index p = 0; p < n; ++p)
+      for (Index k = weights.begin(p); k < weights.end(p); ++k)
+        cell_force_density.col(weights.cell(k)) -= (weights.weight(k) * inv_cell_volume) * drag_.col(p);
   }
+
+  // Fewer particles than this: one thread (the team's start costs more than it saves).
+  static constexpr Index parallel_threshold = 4000;
 
  private:
   static void check_count(const char* name, Index got, Index want) {
     if (got != want) throw InvalidParameter(name, static_cast<double>(got), "exactly " + std::to_string(want));
   }
   DragLaw law_{};
+  mutable Matrix3X drag_;  // f_drag per particle between the parallel pass and the scatter (scratch)
 };
 
 }  // namespace fluidbed::coupling

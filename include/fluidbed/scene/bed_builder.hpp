@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace fluidbed::scene {
@@ -128,7 +129,9 @@ particles::ParticleStore build_settled_bed(const BedBuildParams& p, io::Progress
   // bed rings for many milliseconds.
   Engine engine(store, table, p.domain, params);
   DampedSettleStep<Engine> damped{engine, p.damping_time, (p.gravity_factor - 1.0) * p.gravity};
-  out.fast = settle(damped, p.fast, progress, "settle (x" + std::to_string(p.gravity_factor) + " g)");
+  std::ostringstream stage;
+  stage << "settle (x" << p.gravity_factor << " g)";
+  out.fast = settle(damped, p.fast, progress, stage.str());
   out.steps += out.fast.steps;
   damped.ramp_start = engine.time();
   damped.ramp_duration = p.unload_time;

@@ -122,7 +122,7 @@ class CoupledScene {
     at_cells.cell_volume = gas_.grid().cell_volume();
     cell_force_.setZero();
     auto& p = dem_.particles();
-    forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_);
+    forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks());
     gas_.external_force_density() = cell_force_;
     clock.lap(&CoupledStepTimes::interphase_forces);
     if (substeps_ == 0) {  // first step: the caller has set the gas state by now

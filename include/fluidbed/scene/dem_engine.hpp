@@ -636,6 +636,8 @@ class DemEngine {
     const int team = chunk_count();
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#else
+    (void)team;
 #endif
     for (Index i = 0; i < n; ++i) {
       force[3 * i] = mass[i] * gx;
@@ -797,6 +799,8 @@ class DemEngine {
     real* alpha = angular_acceleration_.data();
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#else
+    (void)team;
 #endif
     for (Index i = 0; i < n; ++i) {
       for (int c = 0; c < 3; ++c) a[3 * i + c] = force[3 * i + c] * inverse_mass[i];

@@ -155,3 +155,26 @@ TEST_CASE("interphase forces reject bad input", "[coupling]") {
   s.eps.setConstant(1.5);
   CHECK_THROWS_AS(kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, cell_force), InvalidParameter);
 }
+
+// The gather and drag law run on OpenMP threads and the reaction is scattered afterwards in
+// particle order, so two threads give the one-thread result bit for bit (the determinism and
+// restart tests rely on sums that do not depend on the schedule); a drag-law failure inside the
+// parallel loop still reaches the caller as the first failing particle's exception.
+TEST_CASE("interphase forces: threads give the one-thread result bit for bit", "[coupling]") {
+  const Index n = InterphaseForces<drag::Beetstra>::parallel_threshold + 500;
+  Scene s = random_scene(21, n);
+  s.eps.setConstant(0.45);  // any valid voidage will do
+  const InterphaseForces<drag::Beetstra> kernel;
+  const Index cells = s.grid.cell_count();
+  Matrix3X force1 = Matrix3X::Zero(3, n), cells1 = Matrix3X::Zero(3, cells);
+  Matrix3X force2 = Matrix3X::Zero(3, n), cells2 = Matrix3X::Zero(3, cells);
+  ParticleCouplingParts parts1, parts2;
+  kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force1, cells1, &parts1, 1);
+  kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force2, cells2, &parts2, 2);
+  CHECK(force1 == force2);
+  CHECK(cells1 == cells2);
+  CHECK(parts1.drag == parts2.drag);
+  CHECK(parts1.reynolds.matrix() == parts2.reynolds.matrix());
+  s.eps(cells / 2) = 1.5;  // outside (0, 1]: the drag law refuses it
+  CHECK_THROWS_AS(kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force2, cells2, nullptr, 2), InvalidParameter);
+}
