@@ -55,6 +55,7 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   if (opt.real("skin") > 0) params.skin = opt.real("skin");
   params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
   params.threads = static_cast<int>(opt.integer("threads"));
+  params.return_memory_on_rebuild = opt.integer("return_memory") == 1;
   const std::string kernel = opt.string("pair_kernel");
   params.pair_kernel = kernel == "blocked"       ? scene::PairKernel::blocked
                        : kernel == "single_pass" ? scene::PairKernel::single_pass
@@ -153,6 +154,7 @@ int main(int argc, char** argv) {
   opt.add_int("seed", 1, "packing seed", 0);
   opt.add_int("sort_every", 10, "reorder particles by cell every k list rebuilds (0: never)", 0);
   opt.add_string("output", "", "write the final particle state here (empty: no)");
+  opt.add_int("return_memory", 0, "malloc_trim at each list rebuild (1: lower peak memory, slower rebuilds)", 0, 1);
   opt.add_int("rebuild_every", 0, "force a list rebuild every k steps (0: only when the skin rule asks)", 0);
   opt.add_int("relax", 0, "settle an --input bed first (1 g, builder's low restitution; 0: no), then cache it in --state", 0, 1);
   opt.add_string("recipe", "paper", "contact model", {"paper", "frictionless"});

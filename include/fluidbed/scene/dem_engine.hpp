@@ -94,6 +94,11 @@ class DemEngine {
     DtGuard dt_guard{};                      // set-up check of dt against contact time scales
     int threads = 1;                         // OpenMP chunks of the force loops (0: omp_get_max_threads())
     PairKernel pair_kernel = PairKernel::automatic;  // pair-force loop (same results; speed)
+    // Hand the heap's free memory back to the system during each list rebuild (glibc malloc_trim):
+    // a lower peak (at 430,360 particles 496 instead of 543 B per particle, 612 instead of 701
+    // across rebuilds) for a slower rebuild, whose buffers are then faulted in afresh (at
+    // 107,800 particles about 170 instead of 10 ms per rebuild; docs/performance.md).
+    bool return_memory_on_rebuild = false;
 
     void validate() const {
       require_positive("dt", dt);
@@ -484,7 +489,7 @@ class DemEngine {
       }
     }
     broad_phase_.build(store_.position, store_.radius, domain_);
-    release_free_heap();  // before the history is allocated again
+    if (params_.return_memory_on_rebuild) release_free_heap();  // before the history is allocated again
     ++rebuilds_;
     if constexpr (has_history) {
       const auto& off = broad_phase_.offsets();
@@ -501,13 +506,13 @@ class DemEngine {
     if constexpr (has_walls) build_wall_candidates();
     if constexpr (has_history) wall_snapshot_.clear();
     partition_pairs();
-    release_free_heap();  // and the snapshot's
+    if (params_.return_memory_on_rebuild) release_free_heap();  // and the snapshot's
   }
 
-  // The build's scratch (cell bins, sorted copy, scan buffers: about 100 B per particle) is
-  // freed but, in glibc, stays resident inside the heap, where the history allocated next only
-  // partly reuses it: hand it back to the system (peak memory, docs/performance.md; rebuilds
-  // are rare). Elsewhere a no-op.
+  // With Params::return_memory_on_rebuild: the build's scratch (cell bins, sorted copy, scan
+  // buffers: about 100 B per particle) is freed but, in glibc, stays resident inside the heap,
+  // where the history allocated next only partly reuses it: hand it back to the system (peak
+  // memory, docs/performance.md). Elsewhere a no-op.
   static void release_free_heap() {
 #if defined(__GLIBC__)
     malloc_trim(0);

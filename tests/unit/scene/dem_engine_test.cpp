@@ -78,7 +78,7 @@ TEST_CASE("tangential history survives list rebuilds and particle reorders", "[s
   // A sliding, rolling contact: the same run with a rebuild and reorder at every step and
   // without any gives the same trajectory (history is keyed by ids; the sums may be taken in
   // another order, hence a round-off tolerance of 1e-9 relative).
-  auto run = [](int sort_every) {
+  auto run = [](int sort_every, bool return_memory = false) {
     particles::ParticleStore p;
     p.resize(3);
     const real r = 75e-6;
@@ -89,6 +89,7 @@ TEST_CASE("tangential history survives list rebuilds and particle reorders", "[s
     DemEngine<scene::PaperDemRecipe>::Params params;
     params.dt = 1e-7;
     params.sort_every_rebuilds = sort_every;
+    params.return_memory_on_rebuild = return_memory;
     params.skin = 1e-12;  // rebuild on (almost) every step
     DemEngine<scene::PaperDemRecipe> engine(p, paper_table(), box(1e-3), params);
     for (int n = 0; n < 2000; ++n) engine.step();
@@ -103,6 +104,8 @@ TEST_CASE("tangential history survives list rebuilds and particle reorders", "[s
   CHECK(rebuilds2 > 100);
   CHECK((sorted - unsorted).norm() <= 1e-9 * unsorted.norm());
   CHECK(unsorted.norm() > 1e-3);  // the particles do move
+  // Handing free memory back at each rebuild changes where the buffers live, never the sums.
+  CHECK(run(1, true).first == sorted);
 }
 
 TEST_CASE("guards refuse an unstable dt and bad particles; run-time checks name the particle", "[scene]") {
