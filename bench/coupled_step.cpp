@@ -10,12 +10,11 @@
 // a little), otherwise the bed builder settles --particles from scratch (small runs only:
 // 1.1e5 from scratch takes ~2 h). Prints figures and a final JSON line; never fails on time.
 #include <fluidbed/io/options.hpp>
-
-#include <chrono>
 #include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/scene/sound_wave_bed.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <fstream>

@@ -28,10 +28,6 @@
 #include <exception>
 #include <string>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace fluidbed::coupling {
 
 // Views of the gas state, one entry per grid cell (the gas solver's arrays; not owned).
