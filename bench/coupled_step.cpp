@@ -60,7 +60,7 @@ io::ParticleStateFile stack_beds(const io::ParticleStateFile& bed, Index n, cons
 
 // SoundWaveBed::make_scene with voidage_every set and the inlet at its target from the start.
 std::unique_ptr<scene::SoundWaveBed<>::Scene> make_scene(const scene::SoundWaveBed<>& study, const particles::ParticleStore& store,
-                                                         long long voidage_every) {
+                                                         long long voidage_every, long long drag_every) {
   using Scene = scene::SoundWaveBed<>::Scene;
   const scene::SoundWaveConfig& config = study.config();
   particles::MaterialTable table;
@@ -73,6 +73,7 @@ std::unique_ptr<scene::SoundWaveBed<>::Scene> make_scene(const scene::SoundWaveB
   params.gas.viscosity.viscosity = config.viscosity;
   params.viscosity = config.viscosity;
   params.voidage_every = static_cast<int>(voidage_every);
+  params.drag_every = static_cast<int>(drag_every);
   fluid::Boundaries bc;
   if (config.periodic_x)
     bc.set_axis(0, fluid::Periodic{});
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
   opt.add_int("warmup", 20, "untimed coupled steps first (gas on)", 0);
   opt.add_int("threads", 1, "OpenMP threads (DEM force loops, interphase forces)", 1, 256);
   opt.add_int("voidage_every", 1, "rebuild transfer weights every k steps", 1, 1000);
+  opt.add_int("drag_every", 1, "evaluate the drag law every k steps (between: drag coefficients held)", 1, 1000);
   opt.add_int("rebuild_every", 50, "force a neighbour-list rebuild every k timed steps (0: only when needed)", 0);
   try {
     if (!opt.parse(argc, argv)) {
@@ -174,7 +176,7 @@ int main(int argc, char** argv) {
     }
 
     // Coupled: the sound-wave bed's scene, inlet at its target from the start.
-    auto scene = make_scene(study, store, opt.integer("voidage_every"));
+    auto scene = make_scene(study, store, opt.integer("voidage_every"), opt.integer("drag_every"));
     for (long long s = 0; s < opt.integer("warmup"); ++s) scene->step();
     scene::CoupledStepTimes times;
     scene->set_timer(&times);
@@ -202,10 +204,10 @@ int main(int argc, char** argv) {
                           {"drag + pressure forces", times.interphase_forces},
                           {"gas sub-steps", times.gas_advance},
                           {"particle integration", times.finish}};
-    std::printf("particles %lld, cells %lld x %lld, gas sub-steps %d, voidage every %lld, %lld steps, %lld list rebuilds, "
+    std::printf("particles %lld, cells %lld x %lld, gas sub-steps %d, voidage every %lld, drag every %lld, %lld steps, %lld list rebuilds, "
                 "%.2f contacts/particle (DEM only: %.2f)\n",
                 (long long)n, (long long)config.cells_x, (long long)config.cells_y, scene->gas_substeps(),
-                opt.integer("voidage_every"), steps, (long long)rebuilds, contacts, dem_contacts);
+                opt.integer("voidage_every"), opt.integer("drag_every"), steps, (long long)rebuilds, contacts, dem_contacts);
     for (const Part& p : parts)
       std::printf("  %-34s %8.3f ms/step  %5.1f %%\n", p.name, p.seconds * ms, 100.0 * p.seconds / times.total());
     std::printf("  %-34s %8.3f ms per rebuild\n", "list rebuild (rebuild - plain step)", 1e3 * rebuild_cost);

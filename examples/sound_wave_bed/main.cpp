@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
                  "SPEC 3.1) or its pressure and velocity per cell", {"keep-conserved", "keep-pressure"});
   opt.add_real("record-time", 0.0, "s", "recording time after the release (0: the case's)", 0.0, 100.0);
   opt.add_int("voidage-every", 10, "rebuild the voidage every k steps (1: every step, 1.4x the CPU for < 0.05 % in omega)", 1, 1000);
+  opt.add_int("drag-every", 10, "evaluate the drag law every k steps and at voidage updates (between: drag coefficients held; 1: exact, 1.3x the wall time, omega +0.14 %)", 1, 1000);
   opt.add_real("steady-tolerance", 0.01, "-", "fluidized once 1 ms means of the pressure drop change less than this (0: full fluidize-time)", 0.0, 1.0);
   opt.add_real("weight-tolerance", 0.05, "-", "fluidized only once the pressure drop carries at least (1 - this) x the bed's weight", 0.0, 1.0);
   opt.add_int("probe-every", 20, "steps between probe samples", 1, 1000000);
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
     config.fluidize_time = opt.real("fluidize-time");
     config.lift = opt.real("lift");
     config.voidage_every = static_cast<int>(opt.integer("voidage-every"));
+    config.drag_every = static_cast<int>(opt.integer("drag-every"));
     config.steady_tolerance = opt.real("steady-tolerance");
     config.weight_tolerance = opt.real("weight-tolerance");
     config.lift_gas = opt.string("lift-gas") == "keep-conserved" ? scene::LiftGas::keep_conserved : scene::LiftGas::keep_pressure;

@@ -69,10 +69,14 @@ TEST_CASE("DemEngine restart from a checkpoint is bit-identical, two OpenMP chun
   check_dem_restart(2);
 }
 
-TEST_CASE("CoupledScene restart from a checkpoint is bit-identical", "[physics][restart]") {
-  // 61 = 20 x 3 + 1: the checkpoint falls inside a held-weights interval of voidage_every = 3.
+namespace {
+
+void check_coupled_restart(int drag_every) {
+  // 61 = 20 x 3 + 1: the checkpoint falls inside a held-weights interval of voidage_every = 3
+  // (and, with drag_every = 5, inside a held-drag-coefficient interval: 61 = 12 x 5 + 1).
   const int n_steps = 61, m_steps = 60;
-  const CoupledSetup setup;
+  CoupledSetup setup;
+  setup.drag_every = drag_every;
   auto straight = setup.make(setup.initial);
   for (int s = 0; s < n_steps + m_steps; ++s) straight->step();
 
@@ -97,6 +101,14 @@ TEST_CASE("CoupledScene restart from a checkpoint is bit-identical", "[physics][
   amnesiac->gas().reset_history();
   for (int s = 0; s < m_steps; ++s) amnesiac->step();
   CHECK_FALSE(same_bits(amnesiac->gas().conserved(), straight->gas().conserved()));
+}
+
+}  // namespace
+
+TEST_CASE("CoupledScene restart from a checkpoint is bit-identical", "[physics][restart]") { check_coupled_restart(1); }
+
+TEST_CASE("CoupledScene restart is bit-identical with held drag coefficients (drag_every 5)", "[physics][restart]") {
+  check_coupled_restart(5);
 }
 
 TEST_CASE("checkpoint loads refuse a scene that does not match, another kind or a truncated file", "[physics][restart]") {

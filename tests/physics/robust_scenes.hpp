@@ -88,6 +88,7 @@ struct CoupledSetup {
   scene::SoundWaveConfig config;
   particles::ParticleStore initial;
   int voidage_every = 3;
+  int drag_every = 1;
   int threads = 1;
   explicit CoupledSetup(Index count = 600, std::uint64_t seed = 1) {
     config.particles = count;
@@ -112,6 +113,7 @@ struct CoupledSetup {
     scene::SoundWaveBed<> study(config);
     Scene::Params params = study.make_scene(p)->params();
     params.voidage_every = voidage_every;
+    params.drag_every = drag_every;
     params.dem.threads = threads;
     fluid::Boundaries bc;
     bc.set_axis(0, fluid::Periodic{});

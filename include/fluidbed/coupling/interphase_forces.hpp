@@ -91,15 +91,8 @@ class InterphaseForces {
   void apply(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
              const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density,
              ParticleCouplingParts* parts = nullptr, int threads = 1) const {
-    gas.validate();
+    check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density);
     const Index n = weights.particle_count();
-    const Index cells = gas.cell_count();
-    check_count("particle_velocity columns", particle_velocity.cols(), n);
-    check_count("radius size", radius.size(), n);
-    check_count("particle_force columns", particle_force.cols(), n);
-    check_count("cell_force_density columns", cell_force_density.cols(), cells);
-    for (const Index c : weights.cells)
-      if (c < 0 || c >= cells) throw InvalidParameter("transfer weight cell", static_cast<double>(c), "[0, cell count)");
     if (parts) parts->resize(n);
     const ArrayX& eps_c = *gas.voidage;
     const ArrayX& rho_c = *gas.density;
@@ -108,6 +101,7 @@ class InterphaseForces {
     const real mu = gas.viscosity;
     const real inv_cell_volume = 1.0 / gas.cell_volume;
     drag_.resize(3, n);
+    coefficient_.resize(n);
     Index failed = n;
     std::exception_ptr failure;
     const bool parallel = threads > 1 && n >= parallel_threshold;
@@ -149,6 +143,7 @@ class InterphaseForces {
       const Vec3 f_pressure = -volume * grad_p;
       particle_force.col(p) += f_drag + f_pressure;
       drag_.col(p) = f_drag;
+      coefficient_(p) = coefficient;
       if (parts) {
         parts->drag.col(p) = f_drag;
         parts->pressure_gradient.col(p) = f_pressure;
@@ -159,20 +154,83 @@ class InterphaseForces {
       }
     }
     if (failure) std::rethrow_exception(failure);
-    for (Index p = 0; p < n; ++p)
-      for (Index k = weights.begin(p); k < weights.end(p); ++k)
-        cell_force_density.col(weights.cell(k)) -= (weights.weight(k) * inv_cell_volume) * drag_.col(p);
+    scatter_reaction(weights, inv_cell_volume, cell_force_density);
   }
+
+  // The same forces with the drag coefficients K_p = 3 pi mu d eps_p F(eps_p, Re_p) of the last
+  // apply() held (the particles' slip u - v and the pressure gradient are new): the drag law,
+  // eps_p and rho_p are not evaluated. Between two voidage updates eps_p does not change, so
+  // holding K_p for k steps lags only its Re dependence by at most k - 1 steps (measured in
+  // docs/coupling.md). Without coefficients held for n particles it is apply().
+  void apply_held(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
+                  const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density, int threads = 1) const {
+    const Index n = weights.particle_count();
+    if (coefficient_.size() != n || n == 0) {
+      apply(weights, gas, particle_velocity, radius, particle_force, cell_force_density, nullptr, threads);
+      return;
+    }
+    check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density);
+    const Matrix3X& u_c = *gas.velocity;
+    const Matrix3X& grad_p_c = *gas.pressure_gradient;
+    drag_.resize(3, n);
+    const bool parallel = threads > 1 && n >= parallel_threshold;
+    (void)parallel;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+#endif
+    for (Index p = 0; p < n; ++p) {
+      Vec3 u = Vec3::Zero(), grad_p = Vec3::Zero();
+      for (Index k = weights.begin(p); k < weights.end(p); ++k) {
+        const Index c = weights.cell(k);
+        const real w = weights.weight(k);
+        u += w * u_c.col(c);
+        grad_p += w * grad_p_c.col(c);
+      }
+      const real d = 2.0 * radius(p);
+      const real volume = (pi / 6.0) * d * d * d;
+      const Vec3 slip = u - particle_velocity.col(p);
+      const Vec3 f_drag = coefficient_(p) * slip;
+      const Vec3 f_pressure = -volume * grad_p;  // apply()'s expressions: the same bits when K_p is
+      particle_force.col(p) += f_drag + f_pressure;
+      drag_.col(p) = f_drag;
+    }
+    scatter_reaction(weights, 1.0 / gas.cell_volume, cell_force_density);
+  }
+
+  // K_p of the last apply() [kg s^-1], for checkpoints; set_held_coefficients restores them.
+  const ArrayX& held_coefficients() const { return coefficient_; }
+  void set_held_coefficients(const ArrayX& k) const { coefficient_ = k; }
 
   // Fewer particles than this: one thread (the team's start costs more than it saves).
   static constexpr Index parallel_threshold = 4000;
 
  private:
+  static void check_inputs(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
+                           const ArrayX& radius, const Matrix3X& particle_force, const Matrix3X& cell_force_density) {
+    gas.validate();
+    const Index n = weights.particle_count();
+    const Index cells = gas.cell_count();
+    check_count("particle_velocity columns", particle_velocity.cols(), n);
+    check_count("radius size", radius.size(), n);
+    check_count("particle_force columns", particle_force.cols(), n);
+    check_count("cell_force_density columns", cell_force_density.cols(), cells);
+    for (const Index c : weights.cells)
+      if (c < 0 || c >= cells) throw InvalidParameter("transfer weight cell", static_cast<double>(c), "[0, cell count)");
+  }
   static void check_count(const char* name, Index got, Index want) {
     if (got != want) throw InvalidParameter(name, static_cast<double>(got), "exactly " + std::to_string(want));
   }
+  // The reaction, scattered to the cells in particle order (the same sums for any thread count).
+  void scatter_reaction(const voidage::TransferWeights& weights, real inv_cell_volume, Matrix3X& cell_force_density) const {
+    const Index n = weights.particle_count();
+    for (Index p = 0; p < n; ++p)
+      for (Index k = weights.begin(p); k < weights.end(p); ++k)
+        cell_force_density.col(weights.cell(k)) -= (weights.weight(k) * inv_cell_volume) * drag_.col(p);
+  }
+
   DragLaw law_{};
-  mutable Matrix3X drag_;  // f_drag per particle between the parallel pass and the scatter (scratch)
+  mutable Matrix3X drag_;        // f_drag per particle between the parallel pass and the scatter (scratch)
+  mutable ArrayX coefficient_;   // K_p of the last apply(), for apply_held()
 };
 
 }  // namespace fluidbed::coupling

@@ -21,6 +21,7 @@
 #include <fluidbed/fluid/gas_solver.hpp>
 #include <fluidbed/scene/coupled_guards.hpp>
 #include <fluidbed/scene/dem_engine.hpp>
+#include <fluidbed/voidage/threaded_build.hpp>
 #include <fluidbed/voidage/transfer_weights.hpp>
 #include <fluidbed/voidage/voidage_field.hpp>
 
@@ -60,6 +61,8 @@ class CoupledScene {
     typename Gas::Params gas{};
     real viscosity = 1.8e-5;             // gas viscosity used by the drag law [Pa s]
     int voidage_every = 1;               // rebuild weights and eps every k steps
+    int drag_every = 1;                  // evaluate the drag law every k steps and on voidage updates;
+                                         // between, the drag coefficients K_p are held (the slip is new)
     int gas_substeps = 0;                // gas sub-steps per particle step (0: the fewest within
                                          // gas_cfl_fraction of the gas's stability limit, fixed at the first step)
     real gas_cfl_fraction = 0.9;         // of the gas scheme's CFL limit
@@ -73,6 +76,7 @@ class CoupledScene {
       gas.validate();
       require_positive("viscosity", viscosity);
       require_in_range("voidage_every", voidage_every, 1, 1000);
+      require_in_range("drag_every", drag_every, 1, 1000);
       require_in_range("gas_substeps", gas_substeps, 0, 1000);
       require_in_range("gas_cfl_fraction", gas_cfl_fraction, 0.0, 1.0, true, false);
       require_in_range("gas_speed_margin", gas_speed_margin, 1.0, 100.0);
@@ -101,9 +105,10 @@ class CoupledScene {
     const Index rebuilds_before = dem_.list_rebuilds();
     dem_.begin_step();
     clock.lap(dem_.list_rebuilds() != rebuilds_before ? &CoupledStepTimes::begin_rebuild : &CoupledStepTimes::begin);
-    if (dem_.step_count() % params_.voidage_every == 0 || weights_.particle_count() != dem_.particles().size() ||
-        dem_.list_rebuilds() != rebuilds_at_weights_)
-      update_voidage();
+    const bool new_weights = dem_.step_count() % params_.voidage_every == 0 ||
+                             weights_.particle_count() != dem_.particles().size() ||
+                             dem_.list_rebuilds() != rebuilds_at_weights_;
+    if (new_weights) update_voidage();
     clock.lap(&CoupledStepTimes::voidage);
     gas_.external_force_density().setZero();
     gas_.compute_rates();
@@ -122,7 +127,10 @@ class CoupledScene {
     at_cells.cell_volume = gas_.grid().cell_volume();
     cell_force_.setZero();
     auto& p = dem_.particles();
-    forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks());
+    if (new_weights || dem_.step_count() % params_.drag_every == 0)
+      forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks());
+    else
+      forces_.apply_held(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, dem_.force_chunks());
     gas_.external_force_density() = cell_force_;
     clock.lap(&CoupledStepTimes::interphase_forces);
     if (substeps_ == 0) {  // first step: the caller has set the gas state by now
@@ -152,7 +160,7 @@ class CoupledScene {
   // Rebuilds weights and eps from the particles now (e.g. after moving them by hand).
   void update_voidage() {
     const auto& p = dem_.particles();
-    scheme_.build(gas_.grid(), p.position, p.radius, weights_);
+    weight_builder_.build(scheme_, gas_.grid(), p.position, p.radius, weights_, dem_.force_chunks());
     volume_.resize(p.size());
     for (Index i = 0; i < p.size(); ++i) volume_(i) = sphere_volume(p.radius(i));
     report_ = voidage::voidage_field(gas_.grid(), weights_, volume_, eps_, params_.voidage);
@@ -163,7 +171,8 @@ class CoupledScene {
   // Everything the next step reads, for a bit-identical restart (scene/scene_checkpoint.hpp,
   // tests/physics/restart_test.cpp): the DEM engine's and the gas solver's states, the gas
   // sub-step count fixed at the first step, the transfer weights and voidage of the last
-  // update (held between updates when voidage_every > 1) with the rebuild they belong to.
+  // update (held between updates when voidage_every > 1) with the rebuild they belong to, and
+  // the drag coefficients (held between drag-law evaluations when drag_every > 1).
   // Call between steps; load into a scene built with the same recipe, grid, boundaries and Params.
   template <class Writer>
   void save_state(Writer& out) const {
@@ -181,6 +190,10 @@ class CoupledScene {
     const Index counts[2] = {report_.min_cell, report_.cells_below_floor};
     out.write("coupled.voidage_report", report, 3);
     out.write("coupled.voidage_report_counts", counts, 2);
+    // Held between drag-law evaluations when drag_every > 1; written always, so that a run may
+    // continue with another drag_every.
+    const ArrayX& k = forces_.held_coefficients();
+    out.write("coupled.drag_coefficients", k.data(), static_cast<std::size_t>(k.size()));
   }
   template <class Reader>
   void load_state(Reader& in) {
@@ -214,6 +227,12 @@ class CoupledScene {
     report_.solids_volume = report[2];
     report_.min_cell = counts[0];
     report_.cells_below_floor = counts[1];
+    std::vector<real> k;
+    in.read("coupled.drag_coefficients", k);
+    if (!k.empty() && k.size() != static_cast<std::size_t>(dem_.particles().size()))
+      throw InvalidParameter("checkpoint coupled.drag_coefficients size", double(k.size()),
+                             "0 or the particle count " + std::to_string(dem_.particles().size()));
+    forces_.set_held_coefficients(Eigen::Map<const ArrayX>(k.data(), static_cast<Index>(k.size())));
   }
 
   Dem& dem() { return dem_; }
@@ -287,6 +306,7 @@ class CoupledScene {
   Dem dem_;
   Gas gas_;
   VoidageScheme scheme_;
+  voidage::ThreadedWeightBuilder weight_builder_;  // on the DEM's threads, bit-identical
   coupling::InterphaseForces<DragLaw> forces_{};
   voidage::TransferWeights weights_;
   voidage::VoidageReport report_;

@@ -73,6 +73,10 @@ struct SoundWaveConfig {
   real record_time = 0.02;              // [s] after the release
   int voidage_every = 10;               // rebuild the voidage weights every k steps (every case; 1 moves
                                         // omega by < 0.05 % and costs 1.4x CPU, docs/performance.md)
+  int drag_every = 10;                  // evaluate the drag law every k steps (and on voidage
+                                        // updates); between, K_p is held (CoupledScene::Params):
+                                        // quick case 25 % less wall time, omega -0.14 %, tau -0.29 %
+                                        // against 1 (docs/performance.md)
   int probe_every = 20;                 // steps between probe samples
   real dt = 3.25e-7;                    // [s]
   std::uint64_t seed = 1;
@@ -136,6 +140,7 @@ struct SoundWaveConfig {
     require_in_range("settle_restitution", settle_restitution, 0.0, 1.0, true, false);
     require_in_range("threads", threads, 0, 4096);
     require_in_range("voidage_every", voidage_every, 1, 1000);
+    require_in_range("drag_every", drag_every, 1, 1000);
   }
 };
 
@@ -280,6 +285,7 @@ class SoundWaveBed {
     params.dem.dt_guard.enabled = config_.check_dt;
     params.drag_dt_guard.enabled = config_.check_dt;
     params.voidage_every = config_.voidage_every;
+    params.drag_every = config_.drag_every;
     params.gas.eos.temperature = config_.temperature;
     params.gas.eos.gas_constant = config_.gas_constant;
     params.gas.viscosity.viscosity = config_.viscosity;

@@ -20,9 +20,13 @@ struct Centroid {
 
   void build(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius, TransferWeights& out) const {
     detail::check_inputs(grid, position, radius);
-    const Index n = radius.size();
-    out.clear(n);
-    for (Index p = 0; p < n; ++p) {
+    out.clear(radius.size());
+    build_range(grid, position, radius, 0, radius.size(), out);
+  }
+  // Appends the weights of particles [begin, end) to `out` (inputs already checked).
+  void build_range(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius, Index begin, Index end,
+                   TransferWeights& out) const {
+    for (Index p = begin; p < end; ++p) {
       Index ijk[3];
       for (int a = 0; a < 3; ++a) {
         const real x = position(a, p);

@@ -60,11 +60,15 @@ struct Divided {
 
   void build(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius, TransferWeights& out) const {
     detail::check_inputs(grid, position, radius);
-    const Index n = radius.size();
-    out.clear(n);
+    out.clear(radius.size());
+    build_range(grid, position, radius, 0, radius.size(), out);
+  }
+  // Appends the weights of particles [begin, end) to `out` (inputs already checked).
+  void build_range(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius, Index begin, Index end,
+                   TransferWeights& out) const {
     std::vector<Index> cell;
     std::vector<int> count;
-    for (Index p = 0; p < n; ++p) {
+    for (Index p = begin; p < end; ++p) {
       const Vec3 x = position.col(p);
       const real R = radius(p);
       detail::AxisSpan span[3];

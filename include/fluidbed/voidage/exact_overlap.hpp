@@ -36,10 +36,14 @@ struct ExactOverlap {
 
   void build(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius, TransferWeights& out) const {
     detail::check_inputs(grid, position, radius);
-    const Index n = radius.size();
-    out.clear(n);
+    out.clear(radius.size());
+    build_range(grid, position, radius, 0, radius.size(), out);
+  }
+  // Appends the weights of particles [begin, end) to `out` (inputs already checked).
+  void build_range(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius, Index begin, Index end,
+                   TransferWeights& out) const {
     Scratch scratch;
-    for (Index p = 0; p < n; ++p) build_one(grid, position.col(p), radius(p), p, scratch, out);
+    for (Index p = begin; p < end; ++p) build_one(grid, position.col(p), radius(p), p, scratch, out);
   }
 
   Params params{};

@@ -178,3 +178,55 @@ TEST_CASE("interphase forces: threads give the one-thread result bit for bit", "
   s.eps(cells / 2) = 1.5;  // outside (0, 1]: the drag law refuses it
   CHECK_THROWS_AS(kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force2, cells2, nullptr, 2), InvalidParameter);
 }
+
+// apply_held keeps the drag coefficients K_p of the last apply() and takes the new slip and
+// pressure gradient: at an unchanged state it gives apply()'s result (to the few ulps by which
+// the compiler's FMA contraction of the two loops may differ), and after the particles' velocities change, K_p (u - v_new) - V_p grad p with
+// the old K_p, which parts.drag_coefficient exposes. Exact comparisons up to one rounding of
+// each product: the reference below is evaluated with the same operations.
+TEST_CASE("interphase forces: held drag coefficients", "[coupling]") {
+  const Index n = 700;
+  Scene s = random_scene(23, n);
+  s.eps.setConstant(0.42);
+  const InterphaseForces<drag::Beetstra> kernel;
+  const Index cells = s.grid.cell_count();
+  Matrix3X force1 = Matrix3X::Zero(3, n), cells1 = Matrix3X::Zero(3, cells);
+  Matrix3X force2 = Matrix3X::Zero(3, n), cells2 = Matrix3X::Zero(3, cells);
+  ParticleCouplingParts parts;
+  kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force1, cells1, &parts, 1);
+  REQUIRE(kernel.held_coefficients().size() == n);
+  CHECK(kernel.held_coefficients().matrix() == parts.drag_coefficient.matrix());
+  kernel.apply_held(s.weights, s.gas(), s.velocity, s.radius, force2, cells2, 2);
+  const auto close = [](const Matrix3X& a, const Matrix3X& b) {
+    double worst = 0.0;
+    for (Index c = 0; c < a.cols(); ++c)
+      for (int r = 0; r < 3; ++r) worst = std::max(worst, std::fabs(a(r, c) - b(r, c)) / (std::fabs(b(r, c)) + 1e-300));
+    return worst;
+  };
+  CHECK(close(force2, force1) <= 1e-13);
+  CHECK(close(cells2, cells1) <= 1e-13);
+
+  // New particle velocities: the held K_p, not the one at the new Re.
+  const Matrix3X old_velocity = s.velocity;
+  s.velocity *= 1.7;
+  Matrix3X held = Matrix3X::Zero(3, n), held_cells = Matrix3X::Zero(3, cells);
+  kernel.apply_held(s.weights, s.gas(), s.velocity, s.radius, held, held_cells, 1);
+  Vec3 total_drag = Vec3::Zero();
+  for (Index p = 0; p < n; ++p) {
+    const Vec3 f_drag = parts.drag_coefficient(p) * (parts.gas_velocity.col(p) - s.velocity.col(p));
+    const Vec3 expected = f_drag + parts.pressure_gradient.col(p);
+    for (int a = 0; a < 3; ++a) CHECK(held(a, p) == Approx(expected[a]).epsilon(1e-13).margin(1e-30));
+    total_drag += f_drag;
+  }
+  // The reaction still balances the drag (momentum conserved to round-off).
+  Vec3 reaction = Vec3::Zero();
+  for (Index c = 0; c < cells; ++c) reaction += held_cells.col(c) * s.grid.cell_volume();
+  for (int a = 0; a < 3; ++a) CHECK(reaction[a] == Approx(-total_drag[a]).epsilon(1e-12).margin(1e-25));
+  // A kernel that holds nothing (or holds another count) evaluates the law: apply()'s result.
+  const InterphaseForces<drag::Beetstra> fresh;
+  Matrix3X force3 = Matrix3X::Zero(3, n), cells3 = Matrix3X::Zero(3, cells);
+  Matrix3X force4 = Matrix3X::Zero(3, n), cells4 = Matrix3X::Zero(3, cells);
+  fresh.apply_held(s.weights, s.gas(), old_velocity, s.radius, force3, cells3, 1);
+  fresh.apply(s.weights, s.gas(), old_velocity, s.radius, force4, cells4, nullptr, 1);
+  CHECK(force3 == force4);
+}

@@ -312,6 +312,8 @@ TEST_CASE("GasSolver and CoupledScene Params validate accept exactly their docum
       {"viscosity", [&](double v) { p.viscosity = v; }, [&] { return finite_positive(p.viscosity); }},
       {"voidage_every", [&](double v) { p.voidage_every = int(std::clamp(v, -1e9, 1e9)); },
        [&] { return within(p.voidage_every, 1, 1000); }, true},
+      {"drag_every", [&](double v) { p.drag_every = int(std::clamp(v, -1e9, 1e9)); },
+       [&] { return within(p.drag_every, 1, 1000); }, true},
       {"gas_substeps", [&](double v) { p.gas_substeps = int(std::clamp(v, -1e9, 1e9)); },
        [&] { return within(p.gas_substeps, 0, 1000); }, true},
       {"gas_cfl_fraction", [&](double v) { p.gas_cfl_fraction = v; },
@@ -327,7 +329,7 @@ TEST_CASE("GasSolver and CoupledScene Params validate accept exactly their docum
   fields.push_back({"viscosity", [&](double v) { p.gas.viscosity.viscosity = v; },
                     [&] { return finite_positive(p.gas.viscosity.viscosity); }});
   fuzz_struct("CoupledScene::Params", rng, 4000, [&] { p = Scene::Params{}; }, fields,
-              {298.0, 287.0, 1, 1.8e-5, 1, 0, 0.9, 1.6, 0.25, 3.25e-7, 9.81, 9.81, 9.81, 1.8e-5}, [&] { p.validate(); });
+              {298.0, 287.0, 1, 1.8e-5, 1, 10, 0, 0.9, 1.6, 0.25, 3.25e-7, 9.81, 9.81, 9.81, 1.8e-5}, [&] { p.validate(); });
 }
 
 TEST_CASE("SoundWaveConfig validate accepts exactly its documented ranges under fuzzing", "[io][fuzz]") {
@@ -375,9 +377,11 @@ TEST_CASE("SoundWaveConfig validate accepts exactly its documented ranges under 
       {"settle_restitution", [&](double v) { c.settle_restitution = v; },
        [&] { return std::isfinite(c.settle_restitution) && c.settle_restitution > 0.0 && c.settle_restitution <= 1.0; }},
       {"steady_tolerance", [&](double v) { c.steady_tolerance = v; }, [&] { return within(c.steady_tolerance, 0.0, 1.0); }},
-      {"weight_tolerance", [&](double v) { c.weight_tolerance = v; }, [&] { return within(c.weight_tolerance, 0.0, 1.0); }}};
+      {"weight_tolerance", [&](double v) { c.weight_tolerance = v; }, [&] { return within(c.weight_tolerance, 0.0, 1.0); }},
+      {"drag_every", [&](double v) { c.drag_every = int(std::clamp(v, -1e9, 1e9)); }, [&] { return within(c.drag_every, 1, 1000); },
+       true}};
   std::vector<double> typical = {17967, 2, 208, 0.45e-3, 0.6e-3, 1.25e-3, 150e-6, 6.25e-6, 1.13, 298.0, 287.0, 1.8e-5,
-                                 0.0085, 1.1, 0.004, 0.02, 1.5e-3, 0.03, 20, 3.25e-7, 30.0, 0.3, 0.01, 0.05};
+                                 0.0085, 1.1, 0.004, 0.02, 1.5e-3, 0.03, 20, 3.25e-7, 30.0, 0.3, 0.01, 0.05, 10};
   for (auto& f : material_fields(c.material, "material")) fields.push_back(f);
   typical.insert(typical.end(), material_typical.begin(), material_typical.end());
   fuzz_struct("SoundWaveConfig", rng, 6000, [&] { c = scene::SoundWaveConfig{}; }, fields, typical, [&] { c.validate(); });

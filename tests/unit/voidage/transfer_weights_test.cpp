@@ -4,6 +4,7 @@
 #include <fluidbed/voidage/centroid.hpp>
 #include <fluidbed/voidage/divided.hpp>
 #include <fluidbed/voidage/exact_overlap.hpp>
+#include <fluidbed/voidage/threaded_build.hpp>
 #include <fluidbed/voidage/voidage_field.hpp>
 
 #include <catch2/catch.hpp>
@@ -136,6 +137,32 @@ TEMPLATE_TEST_CASE("every scheme: partition of unity and conserved particle volu
     r = ArrayX::Constant(2, 1e-4);
     CHECK_THROWS_AS(scheme.build(g, x, r, w), InvalidParameter);  // size mismatch
   }
+}
+
+TEMPLATE_TEST_CASE("every scheme: threads give the one-thread weights bit for bit", "[voidage]", ExactOverlap, Centroid,
+                   Divided) {
+  // The threaded build runs Scheme::build_range on contiguous particle ranges and joins them in
+  // particle order; a particle's weights depend on it alone, so only exact equality is right.
+  const TestType scheme{};
+  INFO(TestType::name);
+  const Grid g = make_grid({12, 10, 1}, Vec3(0.45e-3, 0.6e-3, 1.25e-3), {true, false, false});
+  Matrix3X x;
+  ArrayX r;
+  const Index n = 2 * ThreadedWeightBuilder::parallel_threshold + 17;  // ranges of unequal length
+  random_spheres(g, n, 70e-6, 80e-6, 0.5, 21, x, r);
+  TransferWeights serial, threaded;
+  scheme.build(g, x, r, serial);
+  ThreadedWeightBuilder builder;
+  for (int threads : {2, 3, 7}) {
+    INFO("threads " << threads);
+    builder.build(scheme, g, x, r, threaded, threads);
+    CHECK(threaded.offsets == serial.offsets);
+    CHECK(threaded.cells == serial.cells);
+    CHECK(threaded.weights == serial.weights);
+  }
+  // A particle wholly outside the grid in the last range: the error reaches the caller.
+  x(1, n - 1) = g.origin[1] - 1e-3;
+  CHECK_THROWS_AS(builder.build(scheme, g, x, r, threaded, 3), RunAborted);
 }
 
 TEST_CASE("ExactOverlap weights are the closed-form overlaps", "[voidage]") {
