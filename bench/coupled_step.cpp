@@ -2,7 +2,8 @@
 // 0.45 x 0.6 x 1.25 mm, Beetstra drag, exact-overlap voidage, inlet at 1.1 U_mf), broken down
 // into its parts with CoupledScene's optional CPU timer: DEM pre-force phase (with and without a
 // neighbour-list rebuild), voidage weights, gas rates at t_n, contacts, drag + pressure forces,
-// gas sub-steps, particle integration; then the same particles DEM-only for the coupled/DEM ratio.
+// gas sub-steps, particle integration; and the same particles DEM-only for the coupled/DEM ratio,
+// the two timed in alternating blocks of steps (--block) so that both see the VM's drift.
 // CPU time is process CPU time (std::clock, all threads): the machine is shared and loaded.
 // The bed is cached in --state (read if present). Without one it is built: --input stacks
 // copies of a smaller settled bed (e.g. the 10^4 bed of docs/performance.md) upwards until
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
   opt.add_int("threads", 1, "OpenMP threads (DEM force loops, interphase forces)", 1, 256);
   opt.add_int("voidage_every", 1, "rebuild transfer weights every k steps", 1, 1000);
   opt.add_int("drag_every", 1, "evaluate the drag law every k steps (between: drag coefficients held)", 1, 1000);
+  opt.add_int("block", 20, "steps per timed block; DEM-only and coupled blocks alternate", 1);
   opt.add_int("rebuild_every", 50, "force a neighbour-list rebuild every k timed steps (0: only when needed)", 0);
   try {
     if (!opt.parse(argc, argv)) {
@@ -154,41 +156,50 @@ int main(int argc, char** argv) {
 
     const long long steps = opt.integer("steps"), rebuild_every = opt.integer("rebuild_every");
 
-    // DEM only first, from the same bed: same recipe, dt and threads.
+    // DEM only and coupled from the same bed (same recipe, dt and threads), timed in alternating
+    // blocks of --block steps: this VM's speed drifts by up to 20 % between minutes, and
+    // interleaving makes both see the same drift, so their ratio is steady.
     particles::MaterialTable table;
     table.add(config.material);
     scene::DemEngine<scene::SoundWaveRecipe>::Params dem_params;
     dem_params.dt = config.dt;
     dem_params.threads = static_cast<int>(opt.integer("threads"));
-    double dem_only = 0.0, dem_only_wall = 0.0, dem_contacts = 0.0;
-    {
-      scene::DemEngine<scene::SoundWaveRecipe> dem(store, table, study.domain(), dem_params);
-      for (long long s = 0; s < opt.integer("warmup"); ++s) dem.step();
-      const double d0 = cpu_seconds();
-      const auto w0 = std::chrono::steady_clock::now();
-      for (long long s = 0; s < steps; ++s) {
-        if (rebuild_every > 0 && s % rebuild_every == 0) dem.invalidate_lists();
-        dem.step();
-      }
-      dem_only = (cpu_seconds() - d0) / double(steps);
-      dem_only_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / double(steps);
-      dem_contacts = double(dem.contact_count()) / double(n);
-    }
-
+    scene::DemEngine<scene::SoundWaveRecipe> dem(store, table, study.domain(), dem_params);
     // Coupled: the sound-wave bed's scene, inlet at its target from the start.
     auto scene = make_scene(study, store, opt.integer("voidage_every"), opt.integer("drag_every"));
-    for (long long s = 0; s < opt.integer("warmup"); ++s) scene->step();
+    for (long long s = 0; s < opt.integer("warmup"); ++s) {
+      dem.step();
+      scene->step();
+    }
     scene::CoupledStepTimes times;
     scene->set_timer(&times);
     const Index rebuilds0 = scene->dem().list_rebuilds();
-    const double c0 = cpu_seconds();
-    const auto w0 = std::chrono::steady_clock::now();
-    for (long long s = 0; s < steps; ++s) {
-      if (rebuild_every > 0 && s % rebuild_every == 0) scene->dem().invalidate_lists();
-      scene->step();
+    const long long block = opt.integer("block");
+    double dem_only = 0.0, dem_only_wall = 0.0, coupled = 0.0, coupled_wall = 0.0;
+    for (long long first = 0; first < steps; first += block) {
+      const long long last = std::min(steps, first + block);
+      const double d0 = cpu_seconds();
+      const auto dw0 = std::chrono::steady_clock::now();
+      for (long long s = first; s < last; ++s) {
+        if (rebuild_every > 0 && s % rebuild_every == 0) dem.invalidate_lists();
+        dem.step();
+      }
+      dem_only += cpu_seconds() - d0;
+      dem_only_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - dw0).count();
+      const double c0 = cpu_seconds();
+      const auto cw0 = std::chrono::steady_clock::now();
+      for (long long s = first; s < last; ++s) {
+        if (rebuild_every > 0 && s % rebuild_every == 0) scene->dem().invalidate_lists();
+        scene->step();
+      }
+      coupled += cpu_seconds() - c0;
+      coupled_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - cw0).count();
     }
-    const double coupled = (cpu_seconds() - c0) / double(steps);
-    const double coupled_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / double(steps);
+    dem_only /= double(steps);
+    dem_only_wall /= double(steps);
+    coupled /= double(steps);
+    coupled_wall /= double(steps);
+    const double dem_contacts = double(dem.contact_count()) / double(n);
     const Index rebuilds = scene->dem().list_rebuilds() - rebuilds0;
     const double contacts = double(scene->dem().contact_count()) / double(n);
     const double dem_part = times.begin + times.begin_rebuild + times.contacts + times.finish;
