@@ -117,6 +117,8 @@ int main(int argc, char** argv) {
     bool have_fluidize_stage = false;
     scene::SoundWaveBed<>::Expansion expansion;  // the expand stage (not on a restart after it)
     bool have_expansion = false;
+    scene::BedBuildReport settle_report;  // the settle stage (not on a restart)
+    bool have_settle = false;
     // A gas-on stage stopped by a run-time guard (DEM or coupled) leaves its last state behind
     // as gas_aborted.vtk / particles_aborted.vtk before the error is reported.
     auto run_guarded = [&](const auto& stage) {
@@ -141,7 +143,16 @@ int main(int argc, char** argv) {
     } else {
       particles::ParticleStore settled;
       if (restart.empty()) {
-        settled = study.settle(progress);
+        settled = study.settle(progress, &settle_report);
+        have_settle = true;
+        // A stage that ran out of time is reported, not hidden: the builder zeroes the velocities
+        // either way and the fluidize stage checks dp = W, but a tall bed may want a longer stage.
+        for (const auto* stage : {&settle_report.fast, &settle_report.relax})
+          if (!stage->settled)
+            std::fprintf(stderr,
+                         "sound_wave_bed: warning: a settle stage stopped at its time limit (%.4f s) with rms speed "
+                         "%.4g m/s, above its criterion (summary.json: fluidized.settle)\n",
+                         stage->simulated_time, stage->rms_speed);
         examples::save_particles((out / "settled_state.bin").string(), settled);
         // The text state's box has walls on all six faces: written for the walled cases only.
         if (!study.domain().any_periodic())
@@ -172,7 +183,8 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     examples::RunFacts facts{bed, fluidized_drop, bed_weight, fluidized_velocity, have_fluidize_stage, fluidized.time,
                              fluidized.steady, have_expansion, expansion.settled_voidage, expansion.target_voidage,
-                             expansion.dilation, wall, scene->step_count(), static_cast<Index>(scene->particles().size())};
+                             expansion.dilation, have_settle, settle_report, wall, scene->step_count(),
+                             static_cast<Index>(scene->particles().size())};
     return examples::report(out, config, probes, facts, opt) ? 0 : 3;
   } catch (const RunAborted& e) {  // the run went unstable: exit 4
     std::fprintf(stderr, "sound_wave_bed: %s\n", e.what());

@@ -88,6 +88,8 @@ struct RunFacts {
   real settled_voidage = 0.0;   // [-] bulk voidage of the settled bed
   real target_voidage = 0.0;    // [-] fluidized voidage of the drag law at the inlet velocity
   real dilation = 1.0;          // [-] vertical stretch of the expand stage
+  bool settle_ran = false;      // false on any restart
+  scene::BedBuildReport settle; // the settle's two stages: did each reach its rms-speed criterion?
   double wall_seconds = 0.0;
   long long steps = 0;          // coupled steps (fluidize + record)
   Index particles = 0;
@@ -102,6 +104,13 @@ inline io::Json fluidized_json(const RunFacts& facts) {
   if (facts.fluidize_ran) {
     j.set("time_s", facts.fluidize_time);
     j.set("steady", facts.fluidize_steady);
+  }
+  if (facts.settle_ran) {
+    auto stage = [](const scene::SettleResult& r) {
+      return io::Json::object({{"settled", r.settled}, {"time_s", r.simulated_time}, {"rms_speed_m_s", r.rms_speed},
+                               {"steps", r.steps}});
+    };
+    j.set("settle", io::Json::object({{"fast", stage(facts.settle.fast)}, {"relax", stage(facts.settle.relax)}}));
   }
   if (facts.expand_ran)
     j.set("expansion", io::Json::object({{"settled_voidage", facts.settled_voidage},
