@@ -216,6 +216,12 @@ class AdamsBashforth {
 
   // One pass: y += dt sum_k b_k f_{n-k}, then f_n overwrites the oldest slot (slot head_,
   // read first when Used - 1 == slots). The sum keeps the order 0 + b_0 f_n + b_1 f_{n-1} + ...
+  // GCC 12 at -O3 warns that a caller's small, fully initialised rate array "may be used
+  // uninitialized" once this loop is inlined (a false positive of its loop versioning).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
   template <int Used, int Components>
   void apply(const Pass& pass, real* __restrict y, const real* __restrict rate, const real* __restrict scale, real dt) {
     constexpr auto b = AdamsBashforthCoefficients<Used>::b;
@@ -239,6 +245,9 @@ class AdamsBashforth {
     (void)scale;
     (void)store;
   }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
   void check_dt(real dt) {
     require_positive("dt", dt);
     if (depth_ > 0 && dt != dt_)
