@@ -160,8 +160,8 @@ class InterphaseForces {
   // The same forces with the drag coefficients K_p = 3 pi mu d eps_p F(eps_p, Re_p) of the last
   // apply() held (the particles' slip u - v and the pressure gradient are new): the drag law,
   // eps_p and rho_p are not evaluated. Between two voidage updates eps_p does not change, so
-  // holding K_p for k steps lags only its Re dependence by at most k - 1 steps (measured in
-  // docs/coupling.md). Without coefficients held for n particles it is apply().
+  // holding K_p for k steps lags only its Re dependence by at most k - 1 steps (what it costs:
+  // docs/performance.md, session 5). Without coefficients held for n particles it is apply().
   void apply_held(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
                   const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density, int threads = 1) const {
     const Index n = weights.particle_count();
@@ -190,7 +190,7 @@ class InterphaseForces {
       const real volume = (pi / 6.0) * d * d * d;
       const Vec3 slip = u - particle_velocity.col(p);
       const Vec3 f_drag = coefficient_(p) * slip;
-      const Vec3 f_pressure = -volume * grad_p;  // apply()'s expressions: the same bits when K_p is
+      const Vec3 f_pressure = -volume * grad_p;  // apply()'s expressions (to the few ulps of FMA contraction)
       particle_force.col(p) += f_drag + f_pressure;
       drag_.col(p) = f_drag;
     }
