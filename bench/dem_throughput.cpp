@@ -5,7 +5,8 @@
 // of the timed steps (all threads summed): on a shared, loaded machine the single-thread CPU
 // rate is the stable figure (docs/performance.md). --relax settles an --input bed (e.g. stacked
 // copies of a smaller settled bed) with the bed builder's 1 g low-restitution stage first;
-// --output writes the final state (to compare two builds' trajectories).
+// --output writes the final state (to compare two builds' trajectories). --compare_history 1
+// times the history stored as double against float, interleaved in one process.
 #include <fluidbed/io/options.hpp>
 #include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/scene/bed_builder.hpp>
@@ -111,6 +112,61 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   return 0;
 }
 
+// The paper's recipe with the history stored as double and as float, stepped in alternating
+// blocks of `block` steps in one process, so that both see the same machine state (this VM's
+// speed drifts by tens of percent over minutes). Prints both rates and their ratio, and how far
+// the two runs' velocities drifted apart (a dense bed is chaotic: the difference grows with the
+// steps; tests/physics/float_history_test.cpp bounds it on single impacts).
+int compare_history_precision(const particles::ParticleStore& input, const search::Domain& domain, const io::Options& opt) {
+  particles::MaterialTable table;
+  table.add(particles::paper_material());
+  using Double = scene::DemEngine<scene::PaperDemRecipe>;
+  using Float = scene::DemEngine<scene::WithHistoryReal<scene::PaperDemRecipe, float>>;
+  Double::Params params;
+  params.dt = opt.real("dt");
+  if (opt.real("skin") > 0) params.skin = opt.real("skin");
+  params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
+  params.threads = static_cast<int>(opt.integer("threads"));
+  Float::Params float_params;
+  float_params.dt = params.dt;
+  float_params.skin = params.skin;
+  float_params.sort_every_rebuilds = params.sort_every_rebuilds;
+  float_params.threads = params.threads;
+  Double exact(input, table, domain, params);
+  Float rounded(input, table, domain, float_params);
+  const long long warmup = opt.integer("warmup"), steps = opt.integer("steps"), block = opt.integer("block");
+  for (long long s = 0; s < warmup; ++s) {
+    exact.step();
+    rounded.step();
+  }
+  double seconds[2] = {0.0, 0.0};
+  for (long long done = 0; done < steps; done += block) {
+    const long long count = std::min(block, steps - done);
+    for (int which = 0; which < 2; ++which) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long long s = 0; s < count; ++s) which == 0 ? exact.step() : rounded.step();
+      seconds[which] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  }
+  const double n = double(input.size());
+  const double rate_double = n * double(steps) / seconds[0], rate_float = n * double(steps) / seconds[1];
+  // Velocities by particle id (the engines reorder their stores).
+  Matrix3X v_double(3, input.size()), v_float(3, input.size());
+  for (Index i = 0; i < input.size(); ++i) {
+    v_double.col(exact.particles().id[static_cast<std::size_t>(i)]) = exact.particles().velocity.col(i);
+    v_float.col(rounded.particles().id[static_cast<std::size_t>(i)]) = rounded.particles().velocity.col(i);
+  }
+  const double drift = (v_float - v_double).norm() / std::max(1e-300, v_double.norm());
+  std::printf("history double %.3e, float %.3e particle-steps/s (float/double %.3f), %lld steps in blocks of %lld after %lld; "
+              "relative velocity difference after %lld steps: %.2e\n",
+              rate_double, rate_float, rate_float / rate_double, steps, block, warmup, warmup + steps, drift);
+  std::printf("{\"bench\": \"dem_history_precision\", \"particles\": %lld, \"steps\": %lld, \"threads\": %d, "
+              "\"double_particle_steps_per_second\": %.6e, \"float_particle_steps_per_second\": %.6e, \"float_over_double\": %.4f, "
+              "\"relative_velocity_difference\": %.3e}\n",
+              (long long)input.size(), steps, exact.threads(), rate_double, rate_float, rate_float / rate_double, drift);
+  return 0;
+}
+
 // The bed builder's second stage (1 g, restitution 0.3) on a given bed, e.g. copies of a settled
 // bed stacked into a taller box, which first fall onto each other and must come to rest.
 void relax_bed(io::ParticleStateFile& state, const std::string& cache) {
@@ -157,7 +213,10 @@ int main(int argc, char** argv) {
   opt.add_int("return_memory", 0, "malloc_trim at each list rebuild (1: lower peak memory, slower rebuilds)", 0, 1);
   opt.add_int("rebuild_every", 0, "force a list rebuild every k steps (0: only when the skin rule asks)", 0);
   opt.add_int("relax", 0, "settle an --input bed first (1 g, builder's low restitution; 0: no), then cache it in --state", 0, 1);
-  opt.add_string("recipe", "paper", "contact model", {"paper", "frictionless"});
+  opt.add_string("recipe", "paper", "contact model (paper_float_history: the paper's, history stored as float)",
+                 {"paper", "paper_float_history", "frictionless"});
+  opt.add_int("compare_history", 0, "1: time the paper recipe with the history stored as double and as float, alternating", 0, 1);
+  opt.add_int("block", 20, "steps per block of --compare_history", 1);
   opt.add_string("pair_kernel", "automatic", "pair-force kernel (automatic: blocked under -fno-math-errno)",
                  {"automatic", "single_pass", "blocked"});
   try {
@@ -204,7 +263,10 @@ int main(int argc, char** argv) {
     domain.lower = state.lower;
     domain.upper = state.upper;
     state = io::ParticleStateFile{};
+    if (opt.integer("compare_history") == 1) return compare_history_precision(store, domain, opt);
     if (opt.string("recipe") == "paper") return run<scene::PaperDemRecipe>(std::move(store), domain, opt);
+    if (opt.string("recipe") == "paper_float_history")
+      return run<scene::WithHistoryReal<scene::PaperDemRecipe, float>>(std::move(store), domain, opt);
     return run<scene::FrictionlessDemRecipe>(std::move(store), domain, opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_throughput: %s\n", e.what());

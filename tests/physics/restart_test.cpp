@@ -25,9 +25,10 @@ using namespace robust;
 
 namespace {
 
+template <class E = Engine>
 void check_dem_restart(int threads) {
   const int n_steps = 40, m_steps = 60;
-  const DemSetup setup(threads);
+  const BasicDemSetup<E> setup(threads);
   auto straight = setup.make(setup.initial);
   for (int s = 0; s < n_steps + m_steps; ++s) straight->step();
 
@@ -41,7 +42,7 @@ void check_dem_restart(int threads) {
   const std::string path = scratch("dem_" + std::to_string(threads) + ".bin");
   scene::save_checkpoint(*first, path, "dem test");
 
-  auto resumed = setup.make(scene::checkpoint_particles<Engine>(path));
+  auto resumed = setup.make(scene::checkpoint_particles<E>(path));
   CHECK(scene::load_checkpoint(*resumed, path).tag == "dem test");
   REQUIRE(resumed->step_count() == n_steps);
   REQUIRE(same_particles(resumed->particles(), first->particles()));
@@ -56,7 +57,7 @@ void check_dem_restart(int threads) {
 
   // Negative control: the same particles without the histories (AB3 ramp restarts, friction
   // springs start at zero) give other bits, so the equality above is not vacuous.
-  auto amnesiac = setup.make(scene::checkpoint_particles<Engine>(path));
+  auto amnesiac = setup.make(scene::checkpoint_particles<E>(path));
   for (int s = 0; s < m_steps; ++s) amnesiac->step();
   CHECK_FALSE(same_bits(amnesiac->particles().velocity, straight->particles().velocity));
 }
@@ -67,6 +68,10 @@ TEST_CASE("DemEngine restart from a checkpoint is bit-identical, one chunk", "[p
 
 TEST_CASE("DemEngine restart from a checkpoint is bit-identical, two OpenMP chunks", "[physics][restart]") {
   check_dem_restart(2);
+}
+
+TEST_CASE("DemEngine restart is bit-identical with the history stored as float", "[physics][restart]") {
+  check_dem_restart<scene::DemEngine<scene::WithHistoryReal<scene::PaperDemRecipe, float>>>(1);
 }
 
 namespace {

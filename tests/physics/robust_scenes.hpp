@@ -59,13 +59,15 @@ inline particles::ParticleStore jammed_block(Index count, const Vec3& upper, std
 }
 
 // The block in a walled box: 1200 particles (one force chunk) or, with threads > 1, 4000 (two
-// chunks: DemEngine cuts chunks of at least 2000 particles).
-struct DemSetup {
+// chunks: DemEngine cuts chunks of at least 2000 particles). E: the engine (the paper's recipe
+// unless a test swaps a policy).
+template <class E = Engine>
+struct BasicDemSetup {
   particles::MaterialTable table;
   search::Domain domain;
-  Engine::Params params;
+  typename E::Params params;
   particles::ParticleStore initial;
-  explicit DemSetup(int threads, real dt = 3.25e-7, std::uint64_t seed = 11) {
+  explicit BasicDemSetup(int threads, real dt = 3.25e-7, std::uint64_t seed = 11) {
     table.add(particles::paper_material());
     const bool big = threads > 1;
     domain.upper = big ? Vec3(1.5e-3, 8e-3, 1.5e-3) : Vec3(1.2e-3, 4.2e-3, 1.2e-3);
@@ -75,10 +77,11 @@ struct DemSetup {
     params.skin = 3e-6;  // rebuilds every few steps, and every 2nd rebuild reorders
     params.sort_every_rebuilds = 2;
   }
-  std::unique_ptr<Engine> make(const particles::ParticleStore& p) const {
-    return std::make_unique<Engine>(p, table, domain, params);
+  std::unique_ptr<E> make(const particles::ParticleStore& p) const {
+    return std::make_unique<E>(p, table, domain, params);
   }
 };
+using DemSetup = BasicDemSetup<>;
 
 // The sound-wave bed's coupled scene (the driver's boundaries and hydrostatic start) on unsettled
 // lattice particles (falling, colliding), with the voidage weights held for `voidage_every`

@@ -15,14 +15,15 @@ namespace fluidbed::scene {
 // A snapshot of the non-zero history entries of a CSR half list, grouped by owner id.
 // Zero entries are not kept: a contact that ended has its history zeroed by the pair loop,
 // so "zero" and "absent" are the same state.
-template <int HistorySize>
+// Value: the stored type of the history (DemEngine's history_real).
+template <int HistorySize, class Value = real>
 class HistorySnapshot {
  public:
   // `ids[i]` is the id of the particle at index i when `offsets/neighbors/history` were built.
   // When `partners_are_particles` is false the partners are not particle indices but fixed
   // keys (e.g. wall numbers) and are stored as they are.
   void capture(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors,
-               const std::vector<real>& history, const std::vector<Index>& ids, bool partners_are_particles = true) {
+               const std::vector<Value>& history, const std::vector<Index>& ids, bool partners_are_particles = true) {
     const Index n = static_cast<Index>(ids.size());
     // Nothing active (e.g. the first build): no row table either (8 B per particle at a rebuild).
     bool any = false;
@@ -59,32 +60,32 @@ class HistorySnapshot {
   // Copies into `out` (HistorySize reals) the stored history of the pair (a, b) — in either
   // order when `either_order` (particle pairs), else only with owner a (particle–wall) —
   // or zeros when there is none.
-  void restore(Index a, Index b, real* out, bool either_order = true) const {
-    if (const real* v = find(a, b)) {
+  void restore(Index a, Index b, Value* out, bool either_order = true) const {
+    if (const Value* v = find(a, b)) {
       std::copy_n(v, HistorySize, out);
       return;
     }
-    if (either_order) if (const real* v = find(b, a)) {
+    if (either_order) if (const Value* v = find(b, a)) {
       std::copy_n(v, HistorySize, out);
       return;
     }
-    std::fill_n(out, HistorySize, 0.0);
+    std::fill_n(out, HistorySize, Value(0));
   }
   Index size() const { return static_cast<Index>(partner_.size()); }
   // Frees the snapshot once restored (the engine keeps none between rebuilds).
   void clear() {
     std::vector<Index>().swap(row_start_);
     std::vector<Index>().swap(partner_);
-    std::vector<real>().swap(values_);
+    std::vector<Value>().swap(values_);
   }
 
  private:
-  static bool active(const std::vector<real>& history, Index k) {
+  static bool active(const std::vector<Value>& history, Index k) {
     for (int c = 0; c < HistorySize; ++c)
       if (history[static_cast<std::size_t>(k * HistorySize + c)] != 0.0) return true;
     return false;
   }
-  const real* find(Index owner, Index partner) const {
+  const Value* find(Index owner, Index partner) const {
     if (owner + 1 >= static_cast<Index>(row_start_.size())) return nullptr;
     for (Index s = row_start_[static_cast<std::size_t>(owner)]; s < row_start_[static_cast<std::size_t>(owner + 1)]; ++s)
       if (partner_[static_cast<std::size_t>(s)] == partner) return values_.data() + s * HistorySize;
@@ -92,7 +93,7 @@ class HistorySnapshot {
   }
   std::vector<Index> row_start_;
   std::vector<Index> partner_;
-  std::vector<real> values_;
+  std::vector<Value> values_;
 };
 
 }  // namespace fluidbed::scene

@@ -7,8 +7,10 @@
 // step() does all three. What a recipe leaves out costs nothing: without tangential history
 // no history is stored or remapped and no rotation is integrated; without walls no wall loop
 // runs; without periodic axes no minimum-image arithmetic is done (if constexpr / template
-// dispatch outside the loops). Tested in tests/unit/scene/dem_engine_test.cpp and
-// tests/physics/dem_*_test.cpp.
+// dispatch outside the loops). Recipe::history_real (WithHistoryReal) stores the tangential
+// history as float: 53 B less per particle, the law still in real (tests/physics/
+// float_history_test.cpp bounds the difference). Tested in tests/unit/scene/dem_engine_test.cpp
+// and tests/physics/dem_*_test.cpp.
 //
 // Threads (Params::threads, OpenMP): the particles are cut into `threads` contiguous chunks of
 // equal pair work at each list rebuild. Chunk 0 adds its pair forces straight into the store,
@@ -31,6 +33,7 @@
 #include <fluidbed/scene/contact_history.hpp>
 #include <fluidbed/scene/dem_guards.hpp>
 #include <fluidbed/scene/pair_kernel.hpp>
+#include <fluidbed/scene/wall_kernel.hpp>
 #include <fluidbed/search/verlet_list.hpp>
 
 #include <algorithm>
@@ -62,6 +65,15 @@ template <class Motion, class = void>
 struct HasFusedAdvance : std::false_type {};
 template <class Motion>
 struct HasFusedAdvance<Motion, std::void_t<decltype(&Motion::after_forces_fused)>> : std::true_type {};
+// Recipe::history_real (scene/recipes.hpp, WithHistoryReal), `real` where not declared.
+template <class Recipe, class = void>
+struct HistoryRealOf {
+  using type = real;
+};
+template <class Recipe>
+struct HistoryRealOf<Recipe, std::void_t<typename Recipe::history_real>> {
+  using type = typename Recipe::history_real;
+};
 }  // namespace detail
 
 template <class Recipe>
@@ -71,7 +83,11 @@ class DemEngine {
   using BroadPhase = typename Recipe::broad_phase;
   using Motion = typename Recipe::motion;
   using Coefficients = typename ContactModel::Coefficients;
-  using Kernel = PairForceKernel<ContactModel>;
+  // How the tangential history is stored (the law always runs in real).
+  using HistoryReal = typename detail::HistoryRealOf<Recipe>::type;
+  static_assert(std::is_floating_point_v<HistoryReal>, "Recipe::history_real must be float or double");
+  using Kernel = PairForceKernel<ContactModel, HistoryReal>;
+  using WallKernel = WallForceKernel<ContactModel, HistoryReal>;
   static constexpr int history_size = ContactModel::history_size;
   static constexpr bool has_history = history_size > 0;
   static constexpr bool integrates_rotation = ContactModel::needs_rotation;
@@ -130,7 +146,14 @@ class DemEngine {
     broad_phase_ = BroadPhase(search_params);
     prepare_coefficients();
     check_dt_against_contacts(params_.dt, store_, materials_, params_.dt_guard, model_);
-    if constexpr (has_walls) walls_ = domain_walls(domain_);
+    if constexpr (has_walls) {
+      walls_ = domain_walls(domain_);
+      for (const auto& wall : walls_)
+        for (int a = 0; a < 3; ++a) {
+          wall_point_.push_back(wall.point[a]);
+          wall_normal_.push_back(wall.normal[a]);
+        }
+    }
     const Index n3 = 3 * store_.size();
     motion_.resize(n3, integrates_rotation ? n3 : 0);
     if constexpr (!rates_from_forces) {
@@ -170,7 +193,9 @@ class DemEngine {
       pair_loop<true>();
     else
       pair_loop<false>();
-    if constexpr (has_walls) wall_loop();
+    // The blocked kernel adds the wall contacts of each block of particles inside the pair loop.
+    if constexpr (has_walls)
+      if (!blocked_) wall_loop();
   }
 
   void finish_step() {
@@ -476,7 +501,7 @@ class DemEngine {
       pair_snapshot_.capture(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.id);
       if constexpr (has_walls) wall_snapshot_.capture(wall_offsets(), wall_index_, wall_history_, store_.id, false);
       // The snapshot holds what survives; the old per-candidate arrays go before the build.
-      std::vector<real>().swap(pair_history_);
+      std::vector<HistoryReal>().swap(pair_history_);
       std::vector<std::uint8_t>().swap(touching_);
     }
     if (params_.sort_every_rebuilds > 0 && rebuilds_ % params_.sort_every_rebuilds == 0) {
@@ -494,7 +519,7 @@ class DemEngine {
     if constexpr (has_history) {
       const auto& off = broad_phase_.offsets();
       const auto& nb = broad_phase_.neighbors();
-      pair_history_.assign(nb.size() * history_size, 0.0);
+      pair_history_.assign(nb.size() * history_size, HistoryReal(0));
       if (pair_snapshot_.size() > 0)
         for (Index i = 0; i < store_.size(); ++i)
           for (Index k = off[i]; k < off[i + 1]; ++k)
@@ -543,7 +568,7 @@ class DemEngine {
     wall_particle_.shrink_to_fit();
     wall_index_.shrink_to_fit();
     if constexpr (has_history) {
-      wall_history_.assign(wall_index_.size() * history_size, 0.0);
+      wall_history_.assign(wall_index_.size() * history_size, HistoryReal(0));
       if (wall_snapshot_.size() > 0)
         for (std::size_t k = 0; k < wall_index_.size(); ++k)
           wall_snapshot_.restore(store_.id[static_cast<std::size_t>(wall_particle_[k])], wall_index_[k],
@@ -659,12 +684,7 @@ class DemEngine {
     typename Kernel::Inputs in;
     in.offsets = broad_phase_.offsets().data();
     in.neighbors = broad_phase_.neighbors().data();
-    in.position = store_.position.data();
-    in.velocity = store_.velocity.data();
-    in.angular_velocity = store_.angular_velocity.data();
-    in.radius = store_.radius.data();
-    in.mass = store_.mass.data();
-    in.material = store_.material.data();
+    set_particle_inputs(in);
     in.coefficients = pair_coefficients_.data();
     in.materials = materials_.size();
     in.single_material = single_material_;
@@ -677,17 +697,51 @@ class DemEngine {
     in.model = &model_;
     const Index i0 = chunk_begin_[static_cast<std::size_t>(chunk)];
     const Index i1 = chunk_begin_[static_cast<std::size_t>(chunk + 1)];
-    return blocked_ ? Kernel::template blocked<Periodic>(in, i0, i1, blocks_[static_cast<std::size_t>(chunk)], force, torque, base)
-                    : Kernel::template direct<Periodic>(in, i0, i1, force, torque, base);
+    if (!blocked_) return Kernel::template direct<Periodic>(in, i0, i1, force, torque, base);
+    auto& block = blocks_[static_cast<std::size_t>(chunk)];
+    if constexpr (!has_walls) {
+      return Kernel::template blocked<Periodic>(in, i0, i1, block, force, torque, base);
+    } else {
+      // The wall candidates of each block of particles, while their lines are in cache: the
+      // candidates are in particle order, so a cursor walks them along.
+      const typename WallKernel::Inputs walls = wall_inputs();
+      const std::int32_t* owner = wall_particle_.data();
+      const std::size_t count = wall_particle_.size();
+      auto k = static_cast<std::size_t>(std::lower_bound(owner, owner + count, static_cast<std::int32_t>(i0)) - owner);
+      auto& wall_block = wall_blocks_[static_cast<std::size_t>(chunk)];
+      Index touching_walls = 0;
+      const Index pairs = Kernel::template blocked<Periodic>(
+          in, i0, i1, block, force, torque, base, [&](Index, Index last, real* f, real* t) {
+            std::size_t end = k;
+            while (end < count && owner[end] < last) ++end;
+            if (end > k) touching_walls += WallKernel::blocked(walls, k, end, wall_block, f, t);
+            k = end;
+          });
+      wall_contacts_by_chunk_[static_cast<std::size_t>(chunk)] = touching_walls;
+      return pairs;
+    }
   }
 
   template <bool Periodic>
   void pair_loop() {
     const int team = chunk_count();
+    if constexpr (has_walls) {
+      wall_blocks_.resize(static_cast<std::size_t>(team));
+      wall_contacts_by_chunk_.assign(static_cast<std::size_t>(team), 0);
+    }
+    // The blocked kernel's wall contacts, counted per chunk inside the pair loop.
+    auto count_wall_contacts = [&] {
+      if constexpr (has_walls)
+        if (blocked_) {
+          wall_contacts_ = 0;
+          for (Index c : wall_contacts_by_chunk_) wall_contacts_ += c;
+        }
+    };
     if (team == 1) {
       if (chunk_begin_.size() < 2) chunk_begin_ = {0, store_.size()};
       if (blocks_.empty()) blocks_.resize(1);
       pair_contacts_ = pair_range<Periodic>(0, store_.force.data(), store_.torque.data(), 0);
+      count_wall_contacts();
       return;
     }
     Index contacts = 0;
@@ -722,23 +776,17 @@ class DemEngine {
       }
     }
     pair_contacts_ = contacts;
+    count_wall_contacts();
   }
 
-  static constexpr std::size_t wall_prefetch_ahead = 8;  // wall candidates
-
   // Over the wall candidates; chunk t takes those of its particles, so a particle's wall forces
-  // are added by one thread in list order (bit-identical for any `threads`).
+  // are added by one thread in list order (bit-identical for any `threads`). The single-pass
+  // build's loop; the blocked kernel evaluates the wall contacts inside its pair loop instead
+  // (scene/wall_kernel.hpp, PairForceKernel::blocked's after_block).
   void wall_loop() {
     const int team = chunk_count();
+    const typename WallKernel::Inputs in = wall_inputs();
     const std::int32_t* owner = wall_particle_.data();
-    const std::int32_t* which = wall_index_.data();
-    const real* x = store_.position.data();
-    const real* v = store_.velocity.data();
-    const real* w = store_.angular_velocity.data();
-    const real* radius = store_.radius.data();
-    const real* mass = store_.mass.data();
-    real* force = store_.force.data();
-    real* torque = store_.torque.data();
     const std::size_t count = wall_particle_.size();
     Index contacts = 0;
 #ifdef _OPENMP
@@ -748,49 +796,38 @@ class DemEngine {
       // Candidates of the particles [chunk_begin_[t], chunk_begin_[t + 1]).
       const auto lo = static_cast<std::int32_t>(team > 1 ? chunk_begin_[static_cast<std::size_t>(t)] : 0);
       const auto hi = static_cast<std::int32_t>(team > 1 ? chunk_begin_[static_cast<std::size_t>(t + 1)] : store_.size());
-      std::size_t k = static_cast<std::size_t>(std::lower_bound(owner, owner + count, lo) - owner);
-      for (; k < count && owner[k] < hi; ++k) {
-        const std::int32_t i = owner[k];
-        // Particles near a wall are spread over the whole store: request the lines of the
-        // candidate wall_prefetch_ahead on (docs/performance.md).
-        const std::int32_t later = owner[k + wall_prefetch_ahead < count ? k + wall_prefetch_ahead : k];
-        FLUIDBED_DEM_PREFETCH(x + 3 * later, 0);
-        FLUIDBED_DEM_PREFETCH(v + 3 * later, 0);
-        FLUIDBED_DEM_PREFETCH(force + 3 * later, 1);
-        if constexpr (integrates_rotation) {
-          FLUIDBED_DEM_PREFETCH(w + 3 * later, 0);
-          FLUIDBED_DEM_PREFETCH(torque + 3 * later, 1);
-        }
-        const auto& wall = walls_[static_cast<std::size_t>(which[k])];
-        const Vec3 xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-        real* history = nullptr;
-        if constexpr (has_history) history = wall_history_.data() + k * history_size;
-        const real overlap = radius[i] - contact::wall_distance(wall, xi);
-        if (!(overlap > 0.0)) {
-          if constexpr (has_history) Kernel::clear_history_if_set(history);
-          continue;
-        }
-        contact::PairGeometry g;
-        g.normal = -wall.normal;
-        g.overlap = overlap;
-        g.effective_radius = radius[i];
-        g.effective_mass = mass[i];
-        g.contact_velocity = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-        if constexpr (integrates_rotation)
-          g.contact_velocity += radius[i] * Vec3(w[3 * i], w[3 * i + 1], w[3 * i + 2]).cross(g.normal);
-        ++contacts;
-        const int m = store_.material[static_cast<std::size_t>(i)];
-        const contact::ContactForce f = model_.evaluate(g, wall_coefficients_[static_cast<std::size_t>(m)], history, params_.dt);
-        for (int a = 0; a < 3; ++a) force[3 * i + a] += f.force[a];
-        if constexpr (integrates_rotation) {
-          const Vec3 arm = radius[i] * g.normal.cross(f.tangential);
-          for (int a = 0; a < 3; ++a) torque[3 * i + a] += arm[a];
-        }
-      }
+      const auto k0 = static_cast<std::size_t>(std::lower_bound(owner, owner + count, lo) - owner);
+      const auto k1 = static_cast<std::size_t>(std::lower_bound(owner, owner + count, hi) - owner);
+      contacts += WallKernel::direct(in, k0, k1, store_.force.data(), store_.torque.data());
     }
-    (void)w;
-    (void)torque;
     wall_contacts_ = contacts;
+  }
+
+  // The particle arrays a kernel reads (pair and wall kernels' Inputs).
+  template <class Inputs>
+  void set_particle_inputs(Inputs& in) const {
+    in.position = store_.position.data();
+    in.velocity = store_.velocity.data();
+    in.angular_velocity = store_.angular_velocity.data();
+    in.radius = store_.radius.data();
+    in.mass = store_.mass.data();
+    in.material = store_.material.data();
+  }
+
+  typename WallKernel::Inputs wall_inputs() {
+    typename WallKernel::Inputs in;
+    in.owner = wall_particle_.data();
+    in.wall = wall_index_.data();
+    in.wall_point = wall_point_.data();
+    in.wall_normal = wall_normal_.data();
+    in.walls = walls_.data();
+    set_particle_inputs(in);
+    in.coefficients = wall_coefficients_.data();
+    in.single_material = wall_coefficients_.size() == 1;
+    if constexpr (has_history) in.history = wall_history_.data();
+    in.dt = params_.dt;
+    in.model = &model_;
+    return in;
   }
 
   void compute_accelerations() {
@@ -824,9 +861,12 @@ class DemEngine {
   std::vector<Coefficients> pair_coefficients_, wall_coefficients_;
   bool single_material_ = true;
   std::vector<contact::PlaneWall> walls_;
+  std::vector<real> wall_point_, wall_normal_;            // walls_ as plain reals (wall kernel)
+  std::vector<typename WallKernel::Block> wall_blocks_;   // per chunk
+  std::vector<Index> wall_contacts_by_chunk_;             // blocked kernel's wall contacts
   std::vector<std::int32_t> wall_particle_, wall_index_;  // wall candidates: (particle, wall)
-  std::vector<real> pair_history_, wall_history_;
-  HistorySnapshot<(history_size > 0 ? history_size : 1)> pair_snapshot_, wall_snapshot_;
+  std::vector<HistoryReal> pair_history_, wall_history_;
+  HistorySnapshot<(history_size > 0 ? history_size : 1), HistoryReal> pair_snapshot_, wall_snapshot_;
   Matrix3X acceleration_, angular_acceleration_;
   long long step_ = 0;
   Index rebuilds_ = 0;

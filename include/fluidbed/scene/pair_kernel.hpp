@@ -13,7 +13,8 @@
 //     B. every contact of the block: the contact law on plain reals, which GCC vectorises
 //        (gathers, scatters to the history, masked selects) when sqrt need not set errno;
 //     C. forces and torques added in the candidate order of the single pass.
-// Tangential history: history_size reals per candidate k, zero when the contact starts.
+// Tangential history: history_size values of type HistoryReal (real or float) per candidate k,
+// zero when the contact starts; the law runs in real on a copy, stored back rounded.
 // Tested in tests/unit/scene/dem_pair_kernel_test.cpp (both kernels against each other and
 // against a brute-force sum) and through every DEM test of tests/physics/.
 #pragma once
@@ -25,6 +26,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 // The per-contact body of the pair kernel must be inlined into its loop to be vectorised.
@@ -61,7 +63,7 @@ enum class PairKernel { automatic, single_pass, blocked };
 
 // What the kernel reads and writes, as raw arrays of the particle store (3 reals per particle
 // for vectors, particle i at 3 i) and of the candidate list.
-template <class ContactModel>
+template <class ContactModel, class HistoryReal = real>
 struct PairForceInputs {
   const Index* offsets = nullptr;            // CSR offsets of the half list (n + 1)
   const std::int32_t* neighbors = nullptr;   // candidate partners j
@@ -74,18 +76,18 @@ struct PairForceInputs {
   const typename ContactModel::Coefficients* coefficients = nullptr;  // materials x materials
   int materials = 1;
   bool single_material = true;               // coefficients[0] for every pair
-  real* history = nullptr;                   // history_size reals per candidate (null: none)
+  HistoryReal* history = nullptr;            // history_size values per candidate (null: none)
   std::uint8_t* touching = nullptr;          // per candidate (blocked kernel with history)
   real dt = 0.0;                             // time step [s]
   const search::Domain* domain = nullptr;    // minimum image on periodic axes
   const ContactModel* model = nullptr;
 };
 
-template <class ContactModel>
+template <class ContactModel, class HistoryReal = real>
 class PairForceKernel {
  public:
   using Coefficients = typename ContactModel::Coefficients;
-  using Inputs = PairForceInputs<ContactModel>;
+  using Inputs = PairForceInputs<ContactModel, HistoryReal>;
   static constexpr int history_size = ContactModel::history_size;
   static constexpr bool has_history = history_size > 0;
   static constexpr bool integrates_rotation = ContactModel::needs_rotation;
@@ -112,6 +114,14 @@ class PairForceKernel {
   // index `base` (a thread's window). Returns the number of contacts. Passes A-C above.
   template <bool Periodic>
   static Index blocked(const Inputs& in, Index i0, Index i1, Block& block, real* force_out, real* torque_out, Index base) {
+    return blocked<Periodic>(in, i0, i1, block, force_out, torque_out, base, [](Index, Index, real*, real*) {});
+  }
+  // The same, calling after_block(first, last, force, torque) after each block of particles
+  // [first, last) with their lines still in cache (force/torque indexed by particle), e.g. for
+  // their wall contacts (DemEngine).
+  template <bool Periodic, class AfterBlock>
+  static Index blocked(const Inputs& in, Index i0, Index i1, Block& block, real* force_out, real* torque_out, Index base,
+                       AfterBlock&& after_block) {
     // Raw pointers in locals, the written ones __restrict: the byte stores to `touching` could
     // otherwise alias anything, and every bound and pointer would be reloaded per candidate.
     const Index* __restrict off = in.offsets;
@@ -121,7 +131,7 @@ class PairForceKernel {
     const real* __restrict v = in.velocity;
     const real* __restrict w = in.angular_velocity;
     std::uint8_t* __restrict touching = nullptr;
-    real* __restrict history = nullptr;
+    HistoryReal* __restrict history = nullptr;
     if constexpr (has_history) {
       touching = in.touching;
       history = in.history;
@@ -175,7 +185,7 @@ class PairForceKernel {
             const unsigned was = touching[k];
             touching[k] = static_cast<std::uint8_t>(in_contact);
             if (was > in_contact)
-              for (int c = 0; c < history_size; ++c) history[k * history_size + c] = 0.0;
+              for (int c = 0; c < history_size; ++c) history[k * history_size + c] = HistoryReal(0);
           }
         }
       }
@@ -227,10 +237,10 @@ class PairForceKernel {
           torque[3 * p + 2] += ti2;
         }
       }
+      after_block(first, i, force, torque);
       (void)tx;
       (void)ty;
       (void)tz;
-      (void)torque;
     }
     return contacts;
   }
@@ -250,7 +260,7 @@ class PairForceKernel {
     const Coefficients* coefficients = in.coefficients;
     const int materials = in.materials;
     const bool single = in.single_material;
-    real* history_base = nullptr;
+    HistoryReal* history_base = nullptr;
     if constexpr (has_history) history_base = in.history;
     const real dt = in.dt;
     force -= 3 * base;  // index by particle
@@ -285,11 +295,11 @@ class PairForceKernel {
           const Vec3 spin = ri * Vec3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) + rj * Vec3(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
           g.contact_velocity += spin.cross(g.normal);
         }
-        real* history = nullptr;
+        HistoryReal* history = nullptr;
         if constexpr (has_history) history = history_base + k * history_size;
         const Coefficients& c =
             single ? coefficients[0] : coefficients[static_cast<std::size_t>(material[i] * materials + material[j])];
-        const contact::ContactForce f = in.model->evaluate(g, c, history, dt);
+        const contact::ContactForce f = evaluate_stored(*in.model, g, c, history, dt);
         fi0 += f.force[0];
         fi1 += f.force[1];
         fi2 += f.force[2];
@@ -330,7 +340,7 @@ class PairForceKernel {
     const Coefficients* coefficients = in.coefficients;
     const int materials = in.materials;
     const bool single = in.single_material;
-    real* history_base = nullptr;
+    HistoryReal* history_base = nullptr;
     if constexpr (has_history) history_base = in.history;
     const real dt = in.dt;
     const std::int32_t* bi = block.i.data();
@@ -377,7 +387,7 @@ class PairForceKernel {
         for (int a = 0; a < 3; ++a) xi[a] = history_base[h + a];
       const contact::LaneForce f = model.evaluate_lane(g, coefficient, xi, dt);
       if constexpr (has_history)
-        for (int a = 0; a < 3; ++a) history_base[h + a] = xi[a];
+        for (int a = 0; a < 3; ++a) history_base[h + a] = static_cast<HistoryReal>(xi[a]);
       fx[c] = f.force[0];
       fy[c] = f.force[1];
       fz[c] = f.force[2];
@@ -407,15 +417,34 @@ class PairForceKernel {
 
 
   // Zeroes a history that is not already zero (most non-touching candidates never touched).
-  static void clear_history_if_set(real* h) {
+  static void clear_history_if_set(HistoryReal* h) {
 #ifdef FLUIDBED_DEM_ALWAYS_CLEAR_HISTORY  // the unconditional stores, kept to measure the skip
-    for (int c = 0; c < history_size; ++c) h[c] = 0.0;
+    for (int c = 0; c < history_size; ++c) h[c] = HistoryReal(0);
 #else
     bool set = false;
-    for (int c = 0; c < history_size; ++c) set = set || h[c] != 0.0;
+    for (int c = 0; c < history_size; ++c) set = set || h[c] != HistoryReal(0);
     if (set)
-      for (int c = 0; c < history_size; ++c) h[c] = 0.0;
+      for (int c = 0; c < history_size; ++c) h[c] = HistoryReal(0);
 #endif
+  }
+
+  // ContactModel::evaluate on a stored history: in place when it is stored as real, else on a
+  // real copy stored back rounded (the same law; only the stored elongation is rounded).
+  template <class Geometry>
+  FLUIDBED_ALWAYS_INLINE static contact::ContactForce evaluate_stored(const ContactModel& model, const Geometry& g, const Coefficients& c,
+                                               HistoryReal* stored, real dt) {
+    if constexpr (!has_history) {
+      (void)stored;
+      return model.evaluate(g, c, nullptr, dt);
+    } else if constexpr (std::is_same_v<HistoryReal, real>) {
+      return model.evaluate(g, c, stored, dt);
+    } else {
+      real xi[history_size];
+      for (int a = 0; a < history_size; ++a) xi[a] = static_cast<real>(stored[a]);
+      const contact::ContactForce f = model.evaluate(g, c, xi, dt);
+      for (int a = 0; a < history_size; ++a) stored[a] = static_cast<HistoryReal>(xi[a]);
+      return f;
+    }
   }
 
 };
