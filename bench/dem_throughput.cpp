@@ -120,7 +120,7 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
 int compare_history_precision(const particles::ParticleStore& input, const search::Domain& domain, const io::Options& opt) {
   particles::MaterialTable table;
   table.add(particles::paper_material());
-  using Double = scene::DemEngine<scene::PaperDemRecipe>;
+  using Double = scene::DemEngine<scene::PaperDemRecipeDoubleHistory>;
   using Float = scene::DemEngine<scene::WithHistoryReal<scene::PaperDemRecipe, float>>;
   Double::Params params;
   params.dt = opt.real("dt");
@@ -213,8 +213,8 @@ int main(int argc, char** argv) {
   opt.add_int("return_memory", 0, "malloc_trim at each list rebuild (1: lower peak memory, slower rebuilds)", 0, 1);
   opt.add_int("rebuild_every", 0, "force a list rebuild every k steps (0: only when the skin rule asks)", 0);
   opt.add_int("relax", 0, "settle an --input bed first (1 g, builder's low restitution; 0: no), then cache it in --state", 0, 1);
-  opt.add_string("recipe", "paper", "contact model (paper_float_history: the paper's, history stored as float)",
-                 {"paper", "paper_float_history", "frictionless"});
+  opt.add_string("recipe", "paper", "contact model (paper: history stored as float; paper_double_history: as double)",
+                 {"paper", "paper_double_history", "frictionless"});
   opt.add_int("compare_history", 0, "1: time the paper recipe with the history stored as double and as float, alternating", 0, 1);
   opt.add_int("block", 20, "steps per block of --compare_history", 1);
   opt.add_string("pair_kernel", "automatic", "pair-force kernel (automatic: blocked under -fno-math-errno)",
@@ -265,8 +265,8 @@ int main(int argc, char** argv) {
     state = io::ParticleStateFile{};
     if (opt.integer("compare_history") == 1) return compare_history_precision(store, domain, opt);
     if (opt.string("recipe") == "paper") return run<scene::PaperDemRecipe>(std::move(store), domain, opt);
-    if (opt.string("recipe") == "paper_float_history")
-      return run<scene::WithHistoryReal<scene::PaperDemRecipe, float>>(std::move(store), domain, opt);
+    if (opt.string("recipe") == "paper_double_history")
+      return run<scene::PaperDemRecipeDoubleHistory>(std::move(store), domain, opt);
     return run<scene::FrictionlessDemRecipe>(std::move(store), domain, opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_throughput: %s\n", e.what());

@@ -18,6 +18,7 @@ using namespace fluidbed;
 namespace {
 
 using FloatHistory = scene::WithHistoryReal<scene::PaperDemRecipe, float>;
+using DoubleHistory = scene::PaperDemRecipeDoubleHistory;
 
 struct Rebound {
   double tangential_restitution;  // v_t' / v_t of the (first) particle
@@ -78,7 +79,7 @@ TEST_CASE("float history: oblique impacts match the double-history results", "[p
   // The normal rebound does not read the history: it must match to round-off of the geometry.
   for (const bool wall : {true, false})
     for (const double angle : {3.0, 10.0, 20.0, 30.0, 60.0}) {
-      const Rebound d = oblique<scene::PaperDemRecipe>(angle, wall);
+      const Rebound d = oblique<DoubleHistory>(angle, wall);
       const Rebound f = oblique<FloatHistory>(angle, wall);
       const double scale = 0.1 * std::sin(angle * pi / 180.0) / 75e-6;
       std::printf("float history, %s, %2.0f deg: e_t %.9f vs %.9f, omega %.6f vs %.6f rad/s\n", wall ? "wall" : "pair",

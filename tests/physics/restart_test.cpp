@@ -70,8 +70,8 @@ TEST_CASE("DemEngine restart from a checkpoint is bit-identical, two OpenMP chun
   check_dem_restart(2);
 }
 
-TEST_CASE("DemEngine restart is bit-identical with the history stored as float", "[physics][restart]") {
-  check_dem_restart<scene::DemEngine<scene::WithHistoryReal<scene::PaperDemRecipe, float>>>(1);
+TEST_CASE("DemEngine restart is bit-identical with the history stored as double", "[physics][restart]") {
+  check_dem_restart<scene::DemEngine<scene::PaperDemRecipeDoubleHistory>>(1);
 }
 
 namespace {

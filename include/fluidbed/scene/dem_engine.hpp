@@ -7,10 +7,10 @@
 // step() does all three. What a recipe leaves out costs nothing: without tangential history
 // no history is stored or remapped and no rotation is integrated; without walls no wall loop
 // runs; without periodic axes no minimum-image arithmetic is done (if constexpr / template
-// dispatch outside the loops). Recipe::history_real (WithHistoryReal) stores the tangential
-// history as float: 53 B less per particle, the law still in real (tests/physics/
-// float_history_test.cpp bounds the difference). Tested in tests/unit/scene/dem_engine_test.cpp
-// and tests/physics/dem_*_test.cpp.
+// dispatch outside the loops). Recipe::history_real (scene/recipes.hpp; float for the paper's
+// recipe) is how the tangential history is stored: float saves 53 B per particle, the law
+// still runs in real (tests/physics/float_history_test.cpp bounds the difference). Tested in
+// tests/unit/scene/dem_engine_test.cpp and tests/physics/dem_*_test.cpp.
 //
 // Threads (Params::threads, OpenMP): the particles are cut into `threads` contiguous chunks of
 // equal pair work at each list rebuild. Chunk 0 adds its pair forces straight into the store,

@@ -9,10 +9,15 @@
 namespace fluidbed::scene {
 
 // The paper's particles: Hertz + Tsuji damping + Mindlin–Tsuji friction, Verlet list, AB3, box walls.
+// The tangential history is stored as float (the law runs in double): 53 B per particle less and
+// about 5 % faster on one core, for a change of at most ~1e-6 relative in an impact's tangential
+// rebound and spin (tests/physics/float_history_test.cpp; docs/performance.md, "Session 6").
+// PaperDemRecipeDoubleHistory stores it as double.
 struct PaperDemRecipe {
   using contact_model = contact::HertzMindlinTsuji;
   using broad_phase = search::VerletList;
   using motion = integrate::AB3Motion;
+  using history_real = float;
   static constexpr bool walls = true;
 };
 
@@ -45,5 +50,8 @@ template <class Base, class T>
 struct WithHistoryReal : Base {
   using history_real = T;
 };
+
+// The paper's recipe with the history stored as double (the reference for the float default).
+using PaperDemRecipeDoubleHistory = WithHistoryReal<PaperDemRecipe, double>;
 
 }  // namespace fluidbed::scene

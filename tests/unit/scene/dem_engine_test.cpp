@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <type_traits>
 
 using namespace fluidbed;
 using scene::DemEngine;
@@ -35,6 +36,9 @@ TEST_CASE("a frictionless recipe stores no history and integrates no rotation", 
   STATIC_REQUIRE_FALSE(Frictionless::integrates_rotation);
   STATIC_REQUIRE(Paper::history_size == 3);
   STATIC_REQUIRE(Paper::integrates_rotation);
+  // The paper's recipe stores its history as float, its double variant as double.
+  STATIC_REQUIRE(std::is_same_v<Paper::HistoryReal, float>);
+  STATIC_REQUIRE(std::is_same_v<DemEngine<scene::PaperDemRecipeDoubleHistory>::HistoryReal, double>);
 }
 
 TEST_CASE("head-on pair impact through the engine rebounds with the material restitution", "[scene]") {

@@ -1,6 +1,6 @@
 // DemEngine's two pair kernels (Params::pair_kernel): the blocked kernel (contact test, contact
 // law across contacts, sums) gives the single-pass kernel's results, serial and with two
-// chunks, for a recipe with tangential history and torques (stored as double or as float) and
+// chunks, for a recipe with tangential history and torques (stored as float or as double) and
 // for a frictionless one.
 #include "jammed_block.hpp"
 
@@ -78,7 +78,6 @@ TEST_CASE("blocked pair kernel gives the single-pass results", "[scene][kernel]"
   SECTION("paper recipe, one chunk") { check_kernels<scene::PaperDemRecipe>(1); }
   SECTION("paper recipe, two chunks") { check_kernels<scene::PaperDemRecipe>(2); }
   SECTION("frictionless recipe, one chunk") { check_kernels<scene::FrictionlessDemRecipe>(1); }
-  using FloatHistory = scene::WithHistoryReal<scene::PaperDemRecipe, float>;
-  SECTION("paper recipe, history stored as float, one chunk") { check_kernels<FloatHistory>(1); }
-  SECTION("paper recipe, history stored as float, two chunks") { check_kernels<FloatHistory>(2); }
+  SECTION("paper recipe, history stored as double, one chunk") { check_kernels<scene::PaperDemRecipeDoubleHistory>(1); }
+  SECTION("paper recipe, history stored as double, two chunks") { check_kernels<scene::PaperDemRecipeDoubleHistory>(2); }
 }
