@@ -45,7 +45,7 @@ struct WithWalls : Base {
 // Store the tangential contact history as T (float or double; a recipe that names no
 // `history_real` stores `real`). The contact law still runs in `real`: only the spring's
 // stored elongation is rounded, once per step, to T's precision. float halves the largest
-// memory stream of the pair loop (docs/performance.md, "float history").
+// memory stream of the pair loop (docs/performance.md, "Session 6").
 template <class Base, class T>
 struct WithHistoryReal : Base {
   using history_real = T;

@@ -88,16 +88,7 @@ class WallForceKernel {
       // Pass A.
       for (std::size_t k = first; k < last; ++k) {
         const std::int32_t i = owner[k], w = which[k];
-        // Particles near a wall are spread over the whole store: request the lines of the
-        // candidate prefetch_ahead on, for this pass and the next two.
-        const std::int32_t later = owner[k + prefetch_ahead < k1 ? k + prefetch_ahead : k];
-        FLUIDBED_DEM_PREFETCH(x + 3 * later, 0);
-        FLUIDBED_DEM_PREFETCH(in.velocity + 3 * later, 0);
-        FLUIDBED_DEM_PREFETCH(force + 3 * later, 1);
-        if constexpr (integrates_rotation) {
-          FLUIDBED_DEM_PREFETCH(in.angular_velocity + 3 * later, 0);
-          FLUIDBED_DEM_PREFETCH(torque + 3 * later, 1);
-        }
+        prefetch_ahead_of(in, k, k1, force, torque);  // for this pass and the next two
         const real distance = (x[3 * i] - point[3 * w]) * normal[3 * w] + (x[3 * i + 1] - point[3 * w + 1]) * normal[3 * w + 1] +
                               (x[3 * i + 2] - point[3 * w + 2]) * normal[3 * w + 2];
         const real overlap = radius[i] - distance;
@@ -141,16 +132,7 @@ class WallForceKernel {
     Index contacts = 0;
     for (std::size_t k = k0; k < k1; ++k) {
       const std::int32_t i = owner[k];
-      // Particles near a wall are spread over the whole store: request the lines of the
-      // candidate prefetch_ahead on (docs/performance.md).
-      const std::int32_t later = owner[k + prefetch_ahead < k1 ? k + prefetch_ahead : k];
-      FLUIDBED_DEM_PREFETCH(x + 3 * later, 0);
-      FLUIDBED_DEM_PREFETCH(v + 3 * later, 0);
-      FLUIDBED_DEM_PREFETCH(force + 3 * later, 1);
-      if constexpr (integrates_rotation) {
-        FLUIDBED_DEM_PREFETCH(w + 3 * later, 0);
-        FLUIDBED_DEM_PREFETCH(torque + 3 * later, 1);
-      }
+      prefetch_ahead_of(in, k, k1, force, torque);
       const contact::PlaneWall& wall = in.walls[in.wall[k]];
       const Vec3 xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
       HistoryReal* history = nullptr;
@@ -184,6 +166,20 @@ class WallForceKernel {
 
  private:
   using PairKernel = PairForceKernel<ContactModel, HistoryReal>;
+
+  // Particles near a wall are spread over the whole store: request the lines of the candidate
+  // prefetch_ahead after k (docs/performance.md).
+  static void prefetch_ahead_of(const Inputs& in, std::size_t k, std::size_t k1, real* force, real* torque) {
+    const std::int32_t later = in.owner[k + prefetch_ahead < k1 ? k + prefetch_ahead : k];
+    FLUIDBED_DEM_PREFETCH(in.position + 3 * later, 0);
+    FLUIDBED_DEM_PREFETCH(in.velocity + 3 * later, 0);
+    FLUIDBED_DEM_PREFETCH(force + 3 * later, 1);
+    if constexpr (integrates_rotation) {
+      FLUIDBED_DEM_PREFETCH(in.angular_velocity + 3 * later, 0);
+      FLUIDBED_DEM_PREFETCH(torque + 3 * later, 1);
+    }
+    (void)torque;
+  }
 
   // Pass B: the law for the block's contacts [0, n); force on the particle and its torque.
   FLUIDBED_DEM_KERNEL_OPTIONS static void evaluate_block(const Inputs& in, Block& block, std::size_t n) {
