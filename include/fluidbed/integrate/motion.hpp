@@ -13,8 +13,23 @@
 #include <fluidbed/integrate/adams_bashforth.hpp>
 #include <fluidbed/integrate/history_checkpoint.hpp>
 
+#include <algorithm>
 #include <string>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+// Before a loop whose iterations touch disjoint data (each at its own index), which the
+// compiler cannot prove: vectorise it without run-time alias checks.
+#if defined(__clang__)
+#define FLUIDBED_INDEPENDENT_ITERATIONS _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define FLUIDBED_INDEPENDENT_ITERATIONS _Pragma("GCC ivdep")
+#else
+#define FLUIDBED_INDEPENDENT_ITERATIONS
+#endif
 
 namespace fluidbed::integrate {
 
@@ -114,31 +129,108 @@ class MultistepMotion {
   }
 
  private:
+  // One block's ring as plain local pointers, so that the vectoriser sees every access:
+  // f[k] = f_{n-k} (k = 1 .. Used - 1); the newest rate goes to `store`, which at full order is
+  // f[Used - 1] itself (each value read, then overwritten, at the same index).
+  template <int Used>
+  struct Ring {
+    const real* f1 = nullptr;
+    const real* f2 = nullptr;
+    const real* f3 = nullptr;
+    real* store = nullptr;
+    explicit Ring(const typename AdamsBashforth<Order>::Pass& p) : store(p.store) {
+      if constexpr (Used > 1) f1 = p.f[1];
+      if constexpr (Used > 2) f2 = p.f[2];
+      if constexpr (Used > 3) f3 = p.f[3];
+    }
+    // Pass::increment's arithmetic, in its order: 0 + b_0 r + b_1 f_{n-1} + ...
+    real increment(Index i, real r) const {
+      constexpr auto b = AdamsBashforthCoefficients<Used>::b;
+      real sum = 0.0;
+      sum += b[0] * r;
+      if constexpr (Used > 1) sum += b[1] * f1[i];
+      if constexpr (Used > 2) sum += b[2] * f2[i];
+      if constexpr (Used > 3) sum += b[3] * f3[i];
+      if constexpr (AdamsBashforth<Order>::slots > 0) store[i] = r;
+      return sum;
+    }
+  };
+
   template <int Used>
   static void fused(const typename AdamsBashforth<Order>::Pass& px, const typename AdamsBashforth<Order>::Pass& pv,
-                    const typename AdamsBashforth<Order>::Pass& pw, real* __restrict x, real* __restrict v,
-                    const real* __restrict force, const real* __restrict inverse_mass, real* __restrict w,
-                    const real* __restrict torque, const real* __restrict inverse_inertia, Index values, real dt,
-                    int threads) {
+                    const typename AdamsBashforth<Order>::Pass& pw, real* x, real* v, const real* force,
+                    const real* inverse_mass, real* w, const real* torque, const real* inverse_inertia, Index values,
+                    real dt, int threads) {
     const Index n = values / 3;
-    const bool spin = w != nullptr;
+    const Ring<Used> rx(px), rv(pv);
+    if (w != nullptr) {
+      const Ring<Used> rw(pw);
+      advance_range<Used, true>(rx, rv, rw, x, v, force, inverse_mass, w, torque, inverse_inertia, n, dt, threads);
+    } else {
+      advance_range<Used, false>(rx, rv, rx, x, v, force, inverse_mass, w, torque, inverse_inertia, n, dt, threads);
+    }
+  }
+
+  // x, v (and w) of particles [0, n), cut into `threads` static ranges.
+  template <int Used, bool Spin>
+  static void advance_range(const Ring<Used>& rx, const Ring<Used>& rv, const Ring<Used>& rw, real* x, real* v,
+                            const real* force, const real* inverse_mass, real* w, const real* torque,
+                            const real* inverse_inertia, Index n, real dt, int threads) {
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+    if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+      {
+        const Index team = omp_get_num_threads(), t = omp_get_thread_num();
+        advance_particles<Used, Spin>(rx, rv, rw, x, v, force, inverse_mass, w, torque, inverse_inertia, n * t / team,
+                                      n * (t + 1) / team, dt);
+      }
+      return;
+    }
 #else
     (void)threads;
 #endif
-    for (Index e = 0; e < n; ++e) {
-      for (int c = 0; c < 3; ++c) {
-        const Index i = 3 * e + c;
-        x[i] += dt * px.template increment<Used>(i, v[i]);  // v_n: before the velocity update
-        v[i] += dt * pv.template increment<Used>(i, force[i] * inverse_mass[e]);
+    advance_particles<Used, Spin>(rx, rv, rw, x, v, force, inverse_mass, w, torque, inverse_inertia, 0, n, dt);
+  }
+
+  // Particles [e0, e1), a tile at a time: each particle's 1/m (1/I) is first spread over its
+  // three values, so the updates below are plain loops over values. Each value is read and
+  // written at its own index only, in every array (the ring's store included): the iterations
+  // are independent, which FLUIDBED_INDEPENDENT_ITERATIONS tells the compiler (GCC otherwise
+  // keeps the loop scalar for fear of aliasing). Per value the arithmetic is unchanged
+  // (docs/performance.md "Session 7").
+  template <int Used, bool Spin>
+  static void advance_particles(const Ring<Used>& rx, const Ring<Used>& rv, const Ring<Used>& rw, real* x, real* v,
+                                const real* force, const real* inverse_mass, real* w, const real* torque,
+                                const real* inverse_inertia, Index e0, Index e1, real dt) {
+    constexpr Index tile = 64;
+    alignas(64) real scale[3 * tile];
+    const Ring<Used> lx = rx, lv = rv, lw = rw;  // locals: not reloaded after each store
+    for (Index t0 = e0; t0 < e1; t0 += tile) {
+      const Index m = std::min(tile, e1 - t0), i0 = 3 * t0;
+      spread(inverse_mass + t0, m, scale);
+      FLUIDBED_INDEPENDENT_ITERATIONS
+      for (Index k = 0; k < 3 * m; ++k) {
+        const Index i = i0 + k;
+        x[i] += dt * lx.increment(i, v[i]);  // v_n: before the velocity update
+        v[i] += dt * lv.increment(i, force[i] * scale[k]);
       }
-      if (spin)
-        for (int c = 0; c < 3; ++c) {
-          const Index i = 3 * e + c;
-          w[i] += dt * pw.template increment<Used>(i, torque[i] * inverse_inertia[e]);
+      if constexpr (Spin) {
+        spread(inverse_inertia + t0, m, scale);
+        FLUIDBED_INDEPENDENT_ITERATIONS
+        for (Index k = 0; k < 3 * m; ++k) {
+          const Index i = i0 + k;
+          w[i] += dt * lw.increment(i, torque[i] * scale[k]);
         }
+      }
     }
+    (void)lw;
+    (void)w;
+    (void)torque;
+    (void)inverse_inertia;
+  }
+  // out[3 k + c] = per_particle[k], c = 0, 1, 2.
+  static void spread(const real* per_particle, Index m, real* out) {
+    for (Index k = 0; k < m; ++k) out[3 * k] = out[3 * k + 1] = out[3 * k + 2] = per_particle[k];
   }
 
   AdamsBashforth<Order> position_;

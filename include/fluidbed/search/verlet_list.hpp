@@ -82,33 +82,42 @@ class VerletList {
     real period[3], half[3];
     for (int a = 0; a < 3; ++a) {
       const bool p = domain.periodic[static_cast<std::size_t>(a)];
-      period[a] = p ? length(a) : 0.0;
+      period[a] = length(a);  // never divided by zero, even where unused
       half[a] = p ? 0.5 * length(a) : std::numeric_limits<real>::infinity();
     }
     real max_squared = 0.0;
-    bool radius_changed = false;
+    int not_a_number = 0, radius_changed = 0;
+    const real* x = position.data();
+    const real* x0 = reference_position_.data();
+    const real* r = radius.data();
+    const real* r0 = reference_radius_.data();
     const int threads = detail::search_threads(params_, n);
+    // Branch-free, so that it vectorises: the periodic correction is a select (a no-op on
+    // bounded axes, where half is infinite), a NaN is flagged apart from the maximum.
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1) reduction(max : max_squared) \
-    reduction(|| : radius_changed)
+#pragma omp parallel for simd schedule(static) num_threads(threads) if (threads > 1) reduction(max : max_squared) \
+    reduction(| : not_a_number, radius_changed)
 #else
     (void)threads;
 #endif
     for (Index i = 0; i < n; ++i) {
       real squared = 0.0;
       for (int a = 0; a < 3; ++a) {
-        real d = position(a, i) - reference_position_(a, i);
+        const real d = x[3 * i + a] - x0[3 * i + a];
         // Positions wrapped by Domain::wrap may jump by whole periods.
-        if (d > half[a] || d < -half[a]) d -= period[a] * std::floor(d / period[a] + 0.5);
-        squared += d * d;
+        const bool jumped = d > half[a] || d < -half[a];
+        const real e = jumped ? d - period[a] * std::floor(d / period[a] + 0.5) : d;
+        squared += e * e;
       }
-      // NaN compares false; it is caught by the rebuild's position check.
-      if (!(squared <= max_squared)) max_squared = std::isnan(squared) ? std::numeric_limits<real>::infinity() : squared;
-      radius_changed = radius_changed || radius(i) != reference_radius_(i);
+      max_squared = squared > max_squared ? squared : max_squared;
+      not_a_number |= static_cast<int>(squared != squared);
+      radius_changed |= static_cast<int>(r[i] != r0[i]);
     }
+    // A NaN forces a rebuild, whose position check reports it.
+    if (not_a_number != 0) max_squared = std::numeric_limits<real>::infinity();
     last_max_displacement_ = std::sqrt(max_squared);
     const real half_skin = 0.5 * params_.skin;
-    return radius_changed || max_squared > half_skin * half_skin;
+    return radius_changed != 0 || max_squared > half_skin * half_skin;
   }
 
  private:

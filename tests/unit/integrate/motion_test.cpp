@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <vector>
 
 using fluidbed::real;
 namespace integ = fluidbed::integrate;
@@ -81,4 +82,44 @@ TEST_CASE("AB3 is stable up to 0.7236 on the imaginary axis and damps inside it"
   // 3-digit SPEC value and the decaying parasitic roots.
   CHECK(amplitude_after(0.2, 2000) / amplitude_after(0.2, 1000) ==
         Approx(std::pow(1.0 - 5.87e-4, 1000)).epsilon(0.005));
+}
+
+TEST_CASE("AB3's fused particle pass gives the bits of the separate passes", "[integrate]") {
+  // The engine's after_forces_fused (one vectorised pass over x, v and w, in tiles of 64
+  // particles, cut into thread ranges) against after_forces_scaled + spin_after_forces_scaled:
+  // per value the same arithmetic, so equal bits, through the AB1 -> AB2 -> AB3 ramp. 130
+  // particles: two whole tiles and a partial one; 2 threads cut inside a tile.
+  constexpr fluidbed::Index n = 130, values = 3 * n;
+  const real dt = 1e-3;
+  for (int threads : {1, 2}) {
+    integ::AB3Motion fused, separate;
+    fused.resize(values, values);
+    separate.resize(values, values);
+    std::vector<real> x(values), v(values), w(values), inverse_mass(n), inverse_inertia(n);
+    for (fluidbed::Index i = 0; i < values; ++i) {
+      x[i] = std::sin(0.37 * i);
+      v[i] = std::cos(0.21 * i);
+      w[i] = std::sin(0.11 * i + 1.0);
+    }
+    for (fluidbed::Index e = 0; e < n; ++e) {
+      inverse_mass[e] = 1.0 + 0.01 * e;
+      inverse_inertia[e] = 2.0 + 0.03 * e;
+    }
+    std::vector<real> xs = x, vs = v, ws = w, force(values), torque(values);
+    for (int step = 0; step < 6; ++step) {
+      for (fluidbed::Index i = 0; i < values; ++i) {  // a spring and a rotational drag
+        force[i] = -x[i] - 0.1 * v[i];
+        torque[i] = -0.5 * w[i];
+      }
+      fused.after_forces_fused(x.data(), v.data(), force.data(), inverse_mass.data(), w.data(), torque.data(),
+                               inverse_inertia.data(), values, dt, threads);
+      separate.after_forces_scaled(xs.data(), vs.data(), force.data(), inverse_mass.data(), values, dt);
+      separate.spin_after_forces_scaled(ws.data(), torque.data(), inverse_inertia.data(), values, dt);
+      INFO("threads " << threads << ", step " << step);
+      CHECK(x == xs);
+      CHECK(v == vs);
+      CHECK(w == ws);
+      xs = x, vs = v, ws = w;  // the next step starts from one state (forces from x, v, w)
+    }
+  }
 }

@@ -223,6 +223,13 @@ TEST_CASE("Verlet list rebuilds once a displacement exceeds skin/2", "[search]")
     CHECK(list.update(fewer, fewer_radius, other));
     CHECK(list.build_count() == builds + 3);
   }
+  SECTION("a NaN position asks for a rebuild (whose input check then reports it)") {
+    // The vectorised scan keeps NaN apart from the maximum: it must still force the rebuild.
+    set.position(2, 1234) = std::numeric_limits<real>::quiet_NaN();
+    CHECK(list.needs_rebuild(set.position, set.radius, domain));
+    CHECK(std::isinf(list.last_max_displacement()));
+    CHECK_THROWS(list.update(set.position, set.radius, domain));
+  }
   SECTION("skin 0 rebuilds on any motion, not on none") {
     VerletList exact({0.0});
     exact.update(set.position, set.radius, domain);
