@@ -122,7 +122,7 @@ inline bool pair_contact(const SphereState& i, const SphereState& j, PairGeometr
   if (distance_squared >= reach * reach) return false;
   const real distance = std::sqrt(distance_squared);
   if (!(distance > 0.0)) throw RunAborted(-1, "sphere pair", "centre distance", distance, "coincident centres");
-  out.normal = separation / distance;
+  out.normal = separation * (1.0 / distance);  // as the engine's pair kernels
   out.overlap = reach - distance;
   out.effective_radius = i.radius * j.radius / reach;
   out.effective_mass = i.mass * j.mass / (i.mass + j.mass);

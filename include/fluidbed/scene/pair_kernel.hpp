@@ -286,7 +286,7 @@ class PairForceKernel {
         ++contacts;
         const real dist = std::sqrt(dist2);
         contact::PairGeometry g;
-        g.normal = d / dist;
+        g.normal = d * (1.0 / dist);  // as the blocked kernel
         g.overlap = rsum - dist;
         g.effective_radius = ri * rj / rsum;
         g.effective_mass = mi * mass[j] / (mi + mass[j]);
@@ -365,10 +365,13 @@ class PairForceKernel {
       const real ri = radius[i], rj = radius[j];
       const real rsum = ri + rj;
       const real dist = std::sqrt(dist2[c]);
+      // One division, not three: 2.3 % of the step on the settled bed (docs/performance.md,
+      // "Session 7"); every kernel and contact::pair_contact form the normal this way.
+      const real inverse_dist = 1.0 / dist;
       contact::PairLane g;
-      g.normal[0] = dx[c] / dist;
-      g.normal[1] = dy[c] / dist;
-      g.normal[2] = dz[c] / dist;
+      g.normal[0] = dx[c] * inverse_dist;
+      g.normal[1] = dy[c] * inverse_dist;
+      g.normal[2] = dz[c] * inverse_dist;
       g.overlap = rsum - dist;
       g.effective_radius = ri * rj / rsum;
       const real mi = mass[i], mj = mass[j];
