@@ -10,6 +10,10 @@
 #include <cstdint>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace fluidbed::scene {
 
 // A snapshot of the non-zero history entries of a CSR half list, grouped by owner id.
@@ -19,16 +23,18 @@ namespace fluidbed::scene {
 template <int HistorySize, class Value = real>
 class HistorySnapshot {
  public:
-  // `ids[i]` is the id of the particle at index i when `offsets/neighbors/history` were built.
-  // When `partners_are_particles` is false the partners are not particle indices but fixed
-  // keys (e.g. wall numbers) and are stored as they are.
+  // `ids[i]` is the id of the particle at index i when `offsets/neighbors/history` were built
+  // (ids unique). When `partners_are_particles` is false the partners are not particle indices
+  // but fixed keys (e.g. wall numbers) and are stored as they are. `threads` OpenMP threads
+  // share the passes over the particles; the snapshot is the same for any count.
   void capture(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors,
-               const std::vector<Value>& history, const std::vector<Index>& ids, bool partners_are_particles = true) {
+               const std::vector<Value>& history, const std::vector<Index>& ids, bool partners_are_particles = true,
+               int threads = 1) {
     const Index n = static_cast<Index>(ids.size());
     // Nothing active (e.g. the first build): no row table either (8 B per particle at a rebuild).
     bool any = false;
     if (offsets.size() == static_cast<std::size_t>(n + 1))
-      for (Index k = offsets.front(); k < offsets.back() && !any; ++k) any = active(history, k);
+      for (Index k = offsets.front(); k < offsets.back() && !any; ++k) any = active(history, k) != 0;
     if (!any) {
       clear();
       return;
@@ -36,25 +42,53 @@ class HistorySnapshot {
     Index max_id = -1;
     for (Index id : ids) max_id = std::max(max_id, id);
     row_start_.assign(static_cast<std::size_t>(max_id + 2), 0);
-    partner_.clear();
-    values_.clear();
-    // Count active entries per owner id, then fill (counting sort by id).
-    for (Index i = 0; i < n; ++i)
-      for (Index k = offsets[i]; k < offsets[i + 1]; ++k)
-        if (active(history, k)) ++row_start_[static_cast<std::size_t>(ids[i] + 1)];
+    const Index* off = offsets.data();
+    const Value* h = history.data();
+    // Active entries per owner (one owner per id), then their prefix sum: the rows.
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+#else
+    (void)threads;
+#endif
+    for (Index i = 0; i < n; ++i) {
+      Index count = 0;
+      for (Index k = off[i]; k < off[i + 1]; ++k) count += active_at(h, k);
+      row_start_[static_cast<std::size_t>(ids[static_cast<std::size_t>(i)] + 1)] = count;
+    }
     for (std::size_t r = 1; r < row_start_.size(); ++r) row_start_[r] += row_start_[r - 1];
-    partner_.resize(static_cast<std::size_t>(row_start_.back()));
-    values_.resize(partner_.size() * HistorySize);
-    std::vector<Index> fill(row_start_.begin(), row_start_.end() - 1);
-    for (Index i = 0; i < n; ++i)
-      for (Index k = offsets[i]; k < offsets[i + 1]; ++k)
-        if (active(history, k)) {
-          const Index slot = fill[static_cast<std::size_t>(ids[i])]++;
-          const Index partner = neighbors[static_cast<std::size_t>(k)];
-          partner_[static_cast<std::size_t>(slot)] =
-              partners_are_particles ? ids[static_cast<std::size_t>(partner)] : partner;
-          std::copy_n(history.data() + k * HistorySize, HistorySize, values_.data() + slot * HistorySize);
+    // One spare entry per thread past the rows takes the inactive entries' stores: the fill
+    // below has no branch on the (unpredictable) activity of each entry.
+    const Index total = row_start_.back();
+    const int team = std::max(1, threads);
+    partner_.resize(static_cast<std::size_t>(total + team));
+    values_.resize(static_cast<std::size_t>(total + team) * HistorySize);
+    Index* partner = partner_.data();
+    Value* values = values_.data();
+    const std::int32_t* nb = neighbors.data();
+    const Index* id = ids.data();
+#ifdef _OPENMP
+#pragma omp parallel num_threads(team) if (team > 1)
+#endif
+    {
+      Index spare = total;
+#ifdef _OPENMP
+      spare += omp_get_thread_num();
+#pragma omp for schedule(static)
+#endif
+      for (Index i = 0; i < n; ++i) {
+        Index slot = row_start_[static_cast<std::size_t>(id[i])];
+        for (Index k = off[i]; k < off[i + 1]; ++k) {
+          const Index on = active_at(h, k);
+          const Index at = on ? slot : spare;
+          const Index p = nb[k];
+          partner[at] = partners_are_particles ? id[p] : p;
+          for (int c = 0; c < HistorySize; ++c) values[at * HistorySize + c] = h[k * HistorySize + c];
+          slot += on;
         }
+      }
+    }
+    partner_.resize(static_cast<std::size_t>(total));
+    values_.resize(static_cast<std::size_t>(total) * HistorySize);
   }
 
   // Copies into `out` (HistorySize reals) the stored history of the pair (a, b) — in either
@@ -80,10 +114,12 @@ class HistorySnapshot {
   }
 
  private:
-  static bool active(const std::vector<Value>& history, Index k) {
-    for (int c = 0; c < HistorySize; ++c)
-      if (history[static_cast<std::size_t>(k * HistorySize + c)] != 0.0) return true;
-    return false;
+  static Index active(const std::vector<Value>& history, Index k) { return active_at(history.data(), k); }
+  // 1 when any of entry k's values is non-zero, without a branch (integer ORs).
+  static Index active_at(const Value* history, Index k) {
+    unsigned any = 0;
+    for (int c = 0; c < HistorySize; ++c) any |= static_cast<unsigned>(history[k * HistorySize + c] != Value(0));
+    return static_cast<Index>(any);
   }
   const Value* find(Index owner, Index partner) const {
     if (owner + 1 >= static_cast<Index>(row_start_.size())) return nullptr;

@@ -498,7 +498,8 @@ class DemEngine {
     // as a run failure (step, particle id, quantity) rather than as a search input error.
     if (!first) check_state();
     if constexpr (has_history) {
-      pair_snapshot_.capture(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.id);
+      pair_snapshot_.capture(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.id, true,
+                             rebuild_threads());
       if constexpr (has_walls) wall_snapshot_.capture(wall_offsets(), wall_index_, wall_history_, store_.id, false);
       // The snapshot holds what survives; the old per-candidate arrays go before the build.
       std::vector<HistoryReal>().swap(pair_history_);
@@ -520,12 +521,21 @@ class DemEngine {
       const auto& off = broad_phase_.offsets();
       const auto& nb = broad_phase_.neighbors();
       pair_history_.assign(nb.size() * history_size, HistoryReal(0));
-      if (pair_snapshot_.size() > 0)
-        for (Index i = 0; i < store_.size(); ++i)
+      if (pair_snapshot_.size() > 0) {
+        // Each particle fills its own candidates' entries: any thread count, the same history.
+        const Index n = store_.size();
+        const int team = rebuild_threads();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#else
+        (void)team;
+#endif
+        for (Index i = 0; i < n; ++i)
           for (Index k = off[i]; k < off[i + 1]; ++k)
             pair_snapshot_.restore(store_.id[static_cast<std::size_t>(i)],
                                    store_.id[static_cast<std::size_t>(nb[static_cast<std::size_t>(k)])],
                                    pair_history_.data() + k * history_size);
+      }
       pair_snapshot_.clear();
     }
     if constexpr (has_walls) build_wall_candidates();
@@ -655,6 +665,9 @@ class DemEngine {
       }
     }
   }
+
+  // Threads for the history snapshot and restore of a rebuild (few particles: one).
+  int rebuild_threads() const { return store_.size() >= 20000 ? threads_ : 1; }
 
   int chunk_count() const { return chunk_begin_.size() > 1 ? static_cast<int>(chunk_begin_.size()) - 1 : 1; }
 

@@ -3,6 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdint>
+#include <vector>
+
 using fluidbed::Index;
 using fluidbed::real;
 using fluidbed::scene::HistorySnapshot;
@@ -45,4 +48,44 @@ TEST_CASE("zero history is not stored, and wall keys are not read as particles",
   CHECK(out[0] == 2);
   snap.restore(3, 7, out, false);  // directed: (wall 3, particle 7) is not (7, wall 3) reversed
   CHECK(out[0] == 0);
+}
+
+TEST_CASE("a snapshot taken on 2 threads restores what one thread's does", "[scene]") {
+  // The capture's fill has no branch on activity (inactive entries go to a per-thread spare
+  // slot) and its passes are cut into thread ranges: every pair must come back with its own
+  // values, the dropped (all-zero) ones as zeros, whatever the thread count. 3000 particles
+  // with 0-6 candidates each, a third of them inactive, ids a permutation of the indices.
+  const Index n = 3000;
+  std::vector<Index> ids(static_cast<std::size_t>(n)), offsets{0};
+  std::vector<std::int32_t> neighbors;
+  std::vector<float> history;
+  for (Index i = 0; i < n; ++i) ids[static_cast<std::size_t>(i)] = (7 * i + 3) % n;  // 7 and 3000 coprime
+  for (Index i = 0; i < n; ++i) {
+    for (Index c = 0; c < i % 7; ++c) {
+      const Index j = (i + 1 + 13 * c) % n;
+      neighbors.push_back(static_cast<std::int32_t>(j));
+      const bool inactive = (i + c) % 3 == 0;
+      for (int a = 0; a < 3; ++a) history.push_back(inactive ? 0.0f : static_cast<float>(i + 0.25 * c + 0.01 * a));
+    }
+    offsets.push_back(static_cast<Index>(neighbors.size()));
+  }
+  HistorySnapshot<3, float> one, two;
+  one.capture(offsets, neighbors, history, ids, true, 1);
+  two.capture(offsets, neighbors, history, ids, true, 2);
+  REQUIRE(one.size() == two.size());
+  Index active = 0, mismatches = 0;
+  for (Index i = 0; i < n; ++i)
+    for (Index k = offsets[static_cast<std::size_t>(i)]; k < offsets[static_cast<std::size_t>(i + 1)]; ++k) {
+      const Index a = ids[static_cast<std::size_t>(i)], b = ids[static_cast<std::size_t>(neighbors[static_cast<std::size_t>(k)])];
+      float x[3], y[3];
+      one.restore(a, b, x);
+      two.restore(b, a, y);  // either order
+      for (int c = 0; c < 3; ++c) {
+        const float expected = history[static_cast<std::size_t>(3 * k + c)];
+        mismatches += (x[c] != expected) + (y[c] != expected);
+      }
+      active += history[static_cast<std::size_t>(3 * k)] != 0.0f;
+    }
+  CHECK(one.size() == active);
+  CHECK(mismatches == 0);
 }
