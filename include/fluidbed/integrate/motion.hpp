@@ -79,7 +79,6 @@ class MultistepMotion {
       if (spin) spin_after_forces_scaled(w, torque, inverse_inertia, values, dt);
       return;
     }
-    using Pass = typename AdamsBashforth<Order>::Pass;
     const Pass px = position_.begin_pass(dt), pv = velocity_.begin_pass(dt);
     const Pass pw = spin ? spin_.begin_pass(dt) : Pass{};
     switch (px.used) {
@@ -129,53 +128,24 @@ class MultistepMotion {
   }
 
  private:
-  // One block's ring as plain local pointers, so that the vectoriser sees every access:
-  // f[k] = f_{n-k} (k = 1 .. Used - 1); the newest rate goes to `store`, which at full order is
-  // f[Used - 1] itself (each value read, then overwritten, at the same index).
-  template <int Used>
-  struct Ring {
-    const real* f1 = nullptr;
-    const real* f2 = nullptr;
-    const real* f3 = nullptr;
-    real* store = nullptr;
-    explicit Ring(const typename AdamsBashforth<Order>::Pass& p) : store(p.store) {
-      if constexpr (Used > 1) f1 = p.f[1];
-      if constexpr (Used > 2) f2 = p.f[2];
-      if constexpr (Used > 3) f3 = p.f[3];
-    }
-    // Pass::increment's arithmetic, in its order: 0 + b_0 r + b_1 f_{n-1} + ...
-    real increment(Index i, real r) const {
-      constexpr auto b = AdamsBashforthCoefficients<Used>::b;
-      real sum = 0.0;
-      sum += b[0] * r;
-      if constexpr (Used > 1) sum += b[1] * f1[i];
-      if constexpr (Used > 2) sum += b[2] * f2[i];
-      if constexpr (Used > 3) sum += b[3] * f3[i];
-      if constexpr (AdamsBashforth<Order>::slots > 0) store[i] = r;
-      return sum;
-    }
-  };
+  using Pass = typename AdamsBashforth<Order>::Pass;
 
   template <int Used>
-  static void fused(const typename AdamsBashforth<Order>::Pass& px, const typename AdamsBashforth<Order>::Pass& pv,
-                    const typename AdamsBashforth<Order>::Pass& pw, real* x, real* v, const real* force,
+  static void fused(const Pass& px, const Pass& pv, const Pass& pw, real* x, real* v, const real* force,
                     const real* inverse_mass, real* w, const real* torque, const real* inverse_inertia, Index values,
                     real dt, int threads) {
     const Index n = values / 3;
-    const Ring<Used> rx(px), rv(pv);
-    if (w != nullptr) {
-      const Ring<Used> rw(pw);
-      advance_range<Used, true>(rx, rv, rw, x, v, force, inverse_mass, w, torque, inverse_inertia, n, dt, threads);
-    } else {
-      advance_range<Used, false>(rx, rv, rx, x, v, force, inverse_mass, w, torque, inverse_inertia, n, dt, threads);
-    }
+    if (w != nullptr)
+      advance_range<Used, true>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, n, dt, threads);
+    else
+      advance_range<Used, false>(px, pv, px, x, v, force, inverse_mass, w, torque, inverse_inertia, n, dt, threads);
   }
 
   // x, v (and w) of particles [0, n), cut into `threads` static ranges.
   template <int Used, bool Spin>
-  static void advance_range(const Ring<Used>& rx, const Ring<Used>& rv, const Ring<Used>& rw, real* x, real* v,
-                            const real* force, const real* inverse_mass, real* w, const real* torque,
-                            const real* inverse_inertia, Index n, real dt, int threads) {
+  static void advance_range(const Pass& rx, const Pass& rv, const Pass& rw, real* x, real* v, const real* force,
+                            const real* inverse_mass, real* w, const real* torque, const real* inverse_inertia, Index n,
+                            real dt, int threads) {
 #ifdef _OPENMP
     if (threads > 1) {
 #pragma omp parallel num_threads(threads)
@@ -199,27 +169,27 @@ class MultistepMotion {
   // keeps the loop scalar for fear of aliasing). Per value the arithmetic is unchanged
   // (docs/performance.md "Session 7").
   template <int Used, bool Spin>
-  static void advance_particles(const Ring<Used>& rx, const Ring<Used>& rv, const Ring<Used>& rw, real* x, real* v,
+  static void advance_particles(const Pass& rx, const Pass& rv, const Pass& rw, real* x, real* v,
                                 const real* force, const real* inverse_mass, real* w, const real* torque,
                                 const real* inverse_inertia, Index e0, Index e1, real dt) {
     constexpr Index tile = 64;
     alignas(64) real scale[3 * tile];
-    const Ring<Used> lx = rx, lv = rv, lw = rw;  // locals: not reloaded after each store
+    const Pass lx = rx, lv = rv, lw = rw;  // local copies: their pointers are not reloaded after each store
     for (Index t0 = e0; t0 < e1; t0 += tile) {
       const Index m = std::min(tile, e1 - t0), i0 = 3 * t0;
       spread(inverse_mass + t0, m, scale);
       FLUIDBED_INDEPENDENT_ITERATIONS
       for (Index k = 0; k < 3 * m; ++k) {
         const Index i = i0 + k;
-        x[i] += dt * lx.increment(i, v[i]);  // v_n: before the velocity update
-        v[i] += dt * lv.increment(i, force[i] * scale[k]);
+        x[i] += dt * lx.template increment<Used>(i, v[i]);  // v_n: before the velocity update
+        v[i] += dt * lv.template increment<Used>(i, force[i] * scale[k]);
       }
       if constexpr (Spin) {
         spread(inverse_inertia + t0, m, scale);
         FLUIDBED_INDEPENDENT_ITERATIONS
         for (Index k = 0; k < 3 * m; ++k) {
           const Index i = i0 + k;
-          w[i] += dt * lw.increment(i, torque[i] * scale[k]);
+          w[i] += dt * lw.template increment<Used>(i, torque[i] * scale[k]);
         }
       }
     }
