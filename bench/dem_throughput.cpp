@@ -6,7 +6,8 @@
 // rate is the stable figure (docs/performance.md). --relax settles an --input bed (e.g. stacked
 // copies of a smaller settled bed) with the bed builder's 1 g low-restitution stage first;
 // --output writes the final state (to compare two builds' trajectories). --compare_history 1
-// times the history stored as double against float, interleaved in one process.
+// times the history stored as double against float, interleaved in one process; --compare_ring 1
+// the same for the AB3 rings of past rates.
 #include <fluidbed/io/options.hpp>
 #include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/scene/bed_builder.hpp>
@@ -112,22 +113,26 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   return 0;
 }
 
-// The paper's recipe with the history stored as double and as float, stepped in alternating
-// blocks of `block` steps in one process, so that both see the same machine state (this VM's
-// speed drifts by tens of percent over minutes). Prints both rates and their ratio, and how far
-// the two runs' velocities drifted apart (a dense bed is chaotic: the difference grows with the
-// steps; tests/physics/float_history_test.cpp bounds it on single impacts).
-int compare_history_precision(const particles::ParticleStore& input, const search::Domain& domain, const io::Options& opt) {
+// Two variants of the paper's recipe that differ in one storage type (A: double, B: float),
+// stepped in alternating blocks of `block` steps in one process, so that both see the same
+// machine state (this VM's speed drifts by tens of percent over minutes). Prints both rates and
+// their ratio, and how far the two runs' velocities drifted apart (a dense bed is chaotic: the
+// difference grows with the steps; tests/physics/float_storage_test.cpp
+// bound it on single impacts). `what` names the stored quantity ("history": the tangential
+// history; "ring": the AB3 rings of past rates).
+template <class RecipeA, class RecipeB>
+int compare_precision(const particles::ParticleStore& input, const search::Domain& domain, const io::Options& opt,
+                      const std::string& what) {
   particles::MaterialTable table;
   table.add(particles::paper_material());
-  using Double = scene::DemEngine<scene::PaperDemRecipeDoubleHistory>;
-  using Float = scene::DemEngine<scene::WithHistoryReal<scene::PaperDemRecipe, float>>;
-  Double::Params params;
+  using Double = scene::DemEngine<RecipeA>;
+  using Float = scene::DemEngine<RecipeB>;
+  typename Double::Params params;
   params.dt = opt.real("dt");
   if (opt.real("skin") > 0) params.skin = opt.real("skin");
   params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
   params.threads = static_cast<int>(opt.integer("threads"));
-  Float::Params float_params;
+  typename Float::Params float_params;
   float_params.dt = params.dt;
   float_params.skin = params.skin;
   float_params.sort_every_rebuilds = params.sort_every_rebuilds;
@@ -157,13 +162,14 @@ int compare_history_precision(const particles::ParticleStore& input, const searc
     v_float.col(rounded.particles().id[static_cast<std::size_t>(i)]) = rounded.particles().velocity.col(i);
   }
   const double drift = (v_float - v_double).norm() / std::max(1e-300, v_double.norm());
-  std::printf("history double %.3e, float %.3e particle-steps/s (float/double %.3f), %lld steps in blocks of %lld after %lld; "
+  std::printf("%s double %.3e, float %.3e particle-steps/s (float/double %.3f), %lld steps in blocks of %lld after %lld; "
               "relative velocity difference after %lld steps: %.2e\n",
-              rate_double, rate_float, rate_float / rate_double, steps, block, warmup, warmup + steps, drift);
-  std::printf("{\"bench\": \"dem_history_precision\", \"particles\": %lld, \"steps\": %lld, \"threads\": %d, "
+              what.c_str(), rate_double, rate_float, rate_float / rate_double, steps, block, warmup, warmup + steps, drift);
+  std::printf("{\"bench\": \"dem_%s_precision\", \"particles\": %lld, \"steps\": %lld, \"threads\": %d, "
               "\"double_particle_steps_per_second\": %.6e, \"float_particle_steps_per_second\": %.6e, \"float_over_double\": %.4f, "
               "\"relative_velocity_difference\": %.3e}\n",
-              (long long)input.size(), steps, exact.threads(), rate_double, rate_float, rate_float / rate_double, drift);
+              what.c_str(), (long long)input.size(), steps, exact.threads(), rate_double, rate_float, rate_float / rate_double,
+              drift);
   return 0;
 }
 
@@ -213,10 +219,13 @@ int main(int argc, char** argv) {
   opt.add_int("return_memory", 0, "malloc_trim at each list rebuild (1: lower peak memory, slower rebuilds)", 0, 1);
   opt.add_int("rebuild_every", 0, "force a list rebuild every k steps (0: only when the skin rule asks)", 0);
   opt.add_int("relax", 0, "settle an --input bed first (1 g, builder's low restitution; 0: no), then cache it in --state", 0, 1);
-  opt.add_string("recipe", "paper", "contact model (paper: history stored as float; paper_double_history: as double)",
-                 {"paper", "paper_double_history", "frictionless"});
+  opt.add_string("recipe", "paper",
+                 "contact model (paper: history and AB3 rings stored as float; paper_double_history, paper_double_ring: "
+                 "that one as double)",
+                 {"paper", "paper_double_history", "paper_double_ring", "frictionless"});
   opt.add_int("compare_history", 0, "1: time the paper recipe with the history stored as double and as float, alternating", 0, 1);
-  opt.add_int("block", 20, "steps per block of --compare_history", 1);
+  opt.add_int("compare_ring", 0, "1: time the paper recipe with the AB3 rings stored as double and as float, alternating", 0, 1);
+  opt.add_int("block", 20, "steps per block of --compare_history / --compare_ring", 1);
   opt.add_string("pair_kernel", "automatic", "pair-force kernel (automatic: blocked under -fno-math-errno)",
                  {"automatic", "single_pass", "blocked"});
   try {
@@ -263,10 +272,17 @@ int main(int argc, char** argv) {
     domain.lower = state.lower;
     domain.upper = state.upper;
     state = io::ParticleStateFile{};
-    if (opt.integer("compare_history") == 1) return compare_history_precision(store, domain, opt);
+    if (opt.integer("compare_history") == 1)
+      return compare_precision<scene::PaperDemRecipeDoubleHistory, scene::WithHistoryReal<scene::PaperDemRecipe, float>>(
+          store, domain, opt, "history");
+    if (opt.integer("compare_ring") == 1)
+      return compare_precision<scene::PaperDemRecipeDoubleRing,
+                               scene::WithMotion<scene::PaperDemRecipe, integrate::AB3FloatRingMotion>>(store, domain, opt,
+                                                                                                        "ring");
     if (opt.string("recipe") == "paper") return run<scene::PaperDemRecipe>(std::move(store), domain, opt);
     if (opt.string("recipe") == "paper_double_history")
       return run<scene::PaperDemRecipeDoubleHistory>(std::move(store), domain, opt);
+    if (opt.string("recipe") == "paper_double_ring") return run<scene::PaperDemRecipeDoubleRing>(std::move(store), domain, opt);
     return run<scene::FrictionlessDemRecipe>(std::move(store), domain, opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_throughput: %s\n", e.what());

@@ -1,10 +1,10 @@
 // Numerical restitution of one normal wall impact against the number of time steps per
-// contact (SPEC §6.4): LSD and Hertz (Tsuji dashpot), e = 1 / 0.986 / 0.9, integrated with
-// AB3, velocity Verlet and explicit Euler. The paper's particle (d 150 um, Table 1) hits a
-// rigid wall at 0.1716 m/s (a 1.5 mm drop) with free flight before and after the contact; the
-// multistep start is AB1 -> AB2 -> AB3 as in a run. Each entry is the mean over 8 contact-onset
-// phases (onset at k dt + phase dt), with the spread max - min alongside. Steps per contact
-// use the elastic Hertz t_c (SPEC §5.1) and the damped LSD t_c (SPEC §5.3).
+// contact (SPEC §6.4): LSD and Hertz (Tsuji dashpot), e = 1 / 0.986 / 0.9, integrated with AB3
+// (double and float rings), velocity Verlet and explicit Euler. The paper's particle (d 150 um,
+// Table 1) hits a rigid wall at 0.1716 m/s (a 1.5 mm drop) with free flight before and after
+// the contact; the multistep start is AB1 -> AB2 -> AB3 as in a run. Each entry is the mean
+// over 8 contact-onset phases (onset at k dt + phase dt), with the spread max - min alongside.
+// Steps per contact use the elastic Hertz t_c (SPEC §5.1) and the damped LSD t_c (SPEC §5.3).
 // Usage: bench_restitution_resolution [--euler-sweep]   (prints a table and a final JSON line)
 #include <fluidbed/contact/collision.hpp>
 #include <fluidbed/contact/contact_model.hpp>
@@ -58,12 +58,12 @@ Stat measure(const Model& model, double restitution, double steps) {
 }
 
 template <class Motion>
-void table(std::string& json, const std::vector<double>& resolutions) {
+void table(std::string& json, const std::vector<double>& resolutions, const char* label = Motion::name) {
   LinearSpringDashpot::Params lp;
   lp.normal.stiffness = lsd_stiffness;
   const LinearSpringDashpot lsd(lp);
   const HertzFrictionless hertz;
-  std::printf("\n%s\n%-6s %-7s", Motion::name, "model", "e");
+  std::printf("\n%s\n%-6s %-7s", label, "model", "e");
   for (double n : resolutions) std::printf(" %17.0f", n);
   std::printf("\n");
   for (int m = 0; m < 2; ++m)
@@ -76,7 +76,7 @@ void table(std::string& json, const std::vector<double>& resolutions) {
         char entry[200];
         std::snprintf(entry, sizeof entry,
                       "%s{\"integrator\":\"%s\",\"model\":\"%s\",\"e\":%.3f,\"steps\":%.0f,\"e_num\":%.6f,\"spread\":%.6f}",
-                      json.empty() ? "" : ",", Motion::name, m == 0 ? "LSD" : "Hertz", e, n, st.mean, st.spread);
+                      json.empty() ? "" : ",", label, m == 0 ? "LSD" : "Hertz", e, n, st.mean, st.spread);
         json += entry;
       }
       std::printf("\n");
@@ -102,6 +102,9 @@ int main(int argc, char** argv) {
   std::printf("AB3 linear estimate (1 - 3/8 (pi/N)^4)^N:");
   for (double n : spec_resolutions) std::printf(" %.5f", std::pow(1.0 - 0.375 * std::pow(pi / n, 4), n));
   std::printf("\n");
+  // The paper recipe's AB3 keeps its past rates as float: the same table, to show that the
+  // rounding (~1e-7) is far below AB3's own error at these resolutions.
+  table<integrate::AB3FloatRingMotion>(json, spec_resolutions, "AB3-float-ring");
   table<integrate::VelocityVerletMotion>(json, spec_resolutions);
   table<integrate::ExplicitEulerMotion>(json, spec_resolutions);
   if (euler_sweep) table<integrate::ExplicitEulerMotion>(json, {500, 1000, 2000, 5000, 10000, 20000});

@@ -74,6 +74,22 @@ TEST_CASE("DemEngine restart is bit-identical with the history stored as double"
   check_dem_restart<scene::DemEngine<scene::PaperDemRecipeDoubleHistory>>(1);
 }
 
+TEST_CASE("DemEngine restart is bit-identical with double AB3 rings; a float-ring engine refuses it", "[physics][restart]") {
+  using DoubleRing = scene::DemEngine<scene::PaperDemRecipeDoubleRing>;
+  check_dem_restart<DoubleRing>(1);
+  // The rings' records carry their element size: a double-ring checkpoint cannot be read into the
+  // paper recipe's float rings (nor the reverse), which would otherwise be a silent conversion.
+  const BasicDemSetup<DoubleRing> setup(1);
+  auto engine = setup.make(setup.initial);
+  for (int s = 0; s < 5; ++s) engine->step();
+  const std::string path = scratch("dem_double_ring.bin");
+  scene::save_checkpoint(*engine, path);
+  const DemSetup float_setup(1);
+  auto float_ring = float_setup.make(scene::checkpoint_particles<Engine>(path));
+  CHECK_THROWS_WITH(scene::load_checkpoint(*float_ring, path),
+                    Catch::Contains("dem.motion.position.history") && Catch::Contains("wrong element size"));
+}
+
 namespace {
 
 void check_coupled_restart(int drag_every) {

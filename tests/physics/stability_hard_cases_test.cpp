@@ -316,7 +316,10 @@ TEST_CASE("particle on a cell corner, on the periodic seam, and exactly touching
   CHECK(fastest <= std::sqrt(1.2 * standard_gravity * delta_eq) * 1.01);
 }
 
-TEST_CASE("radius ratio 10: restitution and momentum of a head-on pair", "[stability][hard]") {
+// A big sphere (radius ratio 10) hit head-on by a small one; returns after the impact.
+// `momentum_bound`: the allowed |total momentum change| over m2 v0 for the recipe's AB3 rings.
+template <class Recipe>
+void ratio_10_head_on(double momentum_bound) {
   const double big = 10 * radius, v0 = 0.1716;
   particles::ParticleStore store;
   store.resize(2);
@@ -328,10 +331,10 @@ TEST_CASE("radius ratio 10: restitution and momentum of a head-on pair", "[stabi
   const double m1 = store.mass(0), m2 = store.mass(1);
   const double r_eff = big * radius / (big + radius), m_eff = m1 * m2 / (m1 + m2);
   const double tc = contact::hertz_contact_time(particles::mix(material, material).effective_young_modulus, r_eff, m_eff, v0);
-  DemEngine<NoWalls>::Params params;
+  typename DemEngine<Recipe>::Params params;
   params.gravity.setZero();
   params.dt = tc / 60.0;  // >= 50 steps per contact (SPEC §6.4)
-  DemEngine<NoWalls> engine(store, table_of(material), box, params);
+  DemEngine<Recipe> engine(store, table_of(material), box, params);
   const Vec3 p0 = m1 * store.velocity.col(0) + m2 * store.velocity.col(1);
   bool touched = false;
   for (int n = 0; n < 2000; ++n) {
@@ -344,12 +347,21 @@ TEST_CASE("radius ratio 10: restitution and momentum of a head-on pair", "[stabi
   const auto& p = engine.particles();
   Vec3 v_big, v_small;
   for (Index i = 0; i < 2; ++i) (p.id[static_cast<std::size_t>(i)] == 0 ? v_big : v_small) = p.velocity.col(i);
-  // Equal and opposite pair forces with one AB3 history: momentum to round-off.
-  CHECK((m1 * v_big + m2 * v_small - p0).norm() <= 1e-12 * m2 * v0);
+  CHECK((m1 * v_big + m2 * v_small - p0).norm() <= momentum_bound * m2 * v0);
   // Tsuji's alpha(e) is exact for any masses and radii (SPEC §5.2): SPEC §6.4's 0.002 at >= 50
   // steps, +0.001 for the single onset phase.
   CHECK((v_small - v_big)[0] / v0 == Approx(material.restitution).margin(0.003));
   CHECK(std::abs(v_small[1]) + std::abs(v_small[2]) < 1e-12);  // head-on stays head-on
+}
+
+TEST_CASE("radius ratio 10: restitution and momentum of a head-on pair", "[stability][hard]") {
+  // Double AB3 rings: equal and opposite pair forces, so momentum is kept to round-off.
+  ratio_10_head_on<WithMotion<NoWalls, integrate::AB3Motion>>(1e-12);
+  // The paper recipe's float rings round each particle's past F/m on its own, so the pair's
+  // momentum changes by at most (21/12) 2^-24 of each particle's integral of |F| dt, i.e. 2 x
+  // 1.04e-7 (1 + e) m_eff v0 <= 4.2e-7 m2 v0 (m_eff < m2): the price of the float ring, unbiased
+  // (rounding to nearest) and far below the 1e-3 restitution tolerance below.
+  ratio_10_head_on<NoWalls>(4.2e-7);
 }
 
 TEST_CASE("two spheres whose overlap rounds to exactly 0 inside a frictional contact stay finite",

@@ -4,8 +4,10 @@
 // It knows nothing of particles or gas: positions, velocities and the gas's conserved
 // variables are all just blocks. Past rates live in a ring buffer rotated by index; the
 // current rate f_n is the caller's, so the ring holds Order - 1 rates.
+// Stored: the type the ring keeps the past rates in (`real`, or float to halve the ring's memory
+// and traffic; the sum is still formed in `real`, so only each past rate is rounded, once).
 // Tested in tests/unit/integrate/adams_bashforth_test.cpp (order 3 with an exact start,
-// order 2 with the AB1->AB2 ramp, SPEC §6.2).
+// order 2 with the AB1->AB2 ramp, SPEC §6.2; the float ring's error bound).
 #pragma once
 
 #include <fluidbed/core/error.hpp>
@@ -14,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace fluidbed::integrate {
@@ -55,12 +58,14 @@ struct AdamsBashforthStability<3> {
   static constexpr real real_axis = 6.0 / 11.0, imaginary_axis = 0.7236272270;
 };
 
-template <int Order>
+template <int Order, class Stored = real>
 class AdamsBashforth {
   static_assert(Order >= 1 && Order <= 4, "AdamsBashforth is provided for orders 1 to 4");
+  static_assert(std::is_floating_point_v<Stored>, "AdamsBashforth: Stored must be float or double");
 
  public:
   static constexpr int order = Order;
+  using stored_type = Stored;
   // Past rates kept: f_n is the caller's current rate, so only f_{n-1} ... f_{n-Order+1}
   // are stored (Order - 1 slots of size() values; docs/performance.md, memory).
   static constexpr int slots = Order - 1;
@@ -71,7 +76,7 @@ class AdamsBashforth {
   void resize(Index size) {
     require_non_negative("AdamsBashforth size", static_cast<double>(size));
     size_ = size;
-    history_.assign(static_cast<std::size_t>(size * slots), 0.0);
+    history_.assign(static_cast<std::size_t>(size * slots), Stored(0));
     reset();
   }
   // Forgets the history: the next step is AB1, then AB2, ... up to Order.
@@ -96,9 +101,9 @@ class AdamsBashforth {
     const int count = static_cast<int>(past_rates_newest_first.size());
     // Slot (head_ - k) mod slots holds f_{n-k}, k = 1 .. depth.
     for (int k = 1; k <= count; ++k) {
-      real* slot = slot_ptr(past_slot(k));
+      Stored* slot = slot_ptr(past_slot(k));
       const real* src = past_rates_newest_first[static_cast<std::size_t>(k - 1)];
-      for (Index i = 0; i < size_; ++i) slot[i] = src[i];
+      for (Index i = 0; i < size_; ++i) slot[i] = static_cast<Stored>(src[i]);
     }
     depth_ = count;
   }
@@ -125,16 +130,16 @@ class AdamsBashforth {
   // one element and stores f_n (any element order, any thread), end_pass() rotates the ring.
   // Bit-identical to advance().
   struct Pass {
-    int used = 1;                       // order of the step (the AB1 -> AB<Order> ramp)
-    std::array<const real*, Order> f{};  // f[k] = f_{n-k}, k = 1 .. used - 1
-    real* store = nullptr;              // where f_n goes (may be f[Order - 1]: read first)
+    int used = 1;                         // order of the step (the AB1 -> AB<Order> ramp)
+    std::array<const Stored*, Order> f{};  // f[k] = f_{n-k}, k = 1 .. used - 1
+    Stored* store = nullptr;              // where f_n goes (may be f[Order - 1]: read first)
     template <int Used>
     real increment(Index i, real r) const {
       constexpr auto b = AdamsBashforthCoefficients<Used>::b;
       real sum = 0.0;
       sum += b[0] * r;
-      for (int k = 1; k < Used; ++k) sum += b[k] * f[k][i];
-      if constexpr (slots > 0) store[i] = r;
+      for (int k = 1; k < Used; ++k) sum += b[k] * static_cast<real>(f[k][i]);
+      if constexpr (slots > 0) store[i] = static_cast<Stored>(r);
       return sum;
     }
   };
@@ -160,9 +165,9 @@ class AdamsBashforth {
       throw InvalidParameter("AdamsBashforth permute size", static_cast<double>(new_to_old.size()),
                              "block size / components");
     if (slots == 0 || depth_ == 0) return;
-    std::vector<real> scratch(static_cast<std::size_t>(size_));
+    std::vector<Stored> scratch(static_cast<std::size_t>(size_));
     for (int s = 0; s < slots; ++s) {
-      real* slot = slot_ptr(s);
+      Stored* slot = slot_ptr(s);
       for (std::size_t e = 0; e < new_to_old.size(); ++e)
         for (int c = 0; c < components; ++c)
           scratch[e * components + c] = slot[new_to_old[e] * components + c];
@@ -171,10 +176,10 @@ class AdamsBashforth {
   }
   // The raw ring buffer, for checkpoints: Order - 1 slots of size() values (f_{n-k} in slot
   // (head - k) mod (Order - 1)), plus head, depth and dt.
-  const std::vector<real>& raw_history() const { return history_; }
+  const std::vector<Stored>& raw_history() const { return history_; }
   int raw_head() const { return head_; }
   real raw_dt() const { return dt_; }
-  void restore_raw(const std::vector<real>& history, int head, int depth, real dt) {
+  void restore_raw(const std::vector<Stored>& history, int head, int depth, real dt) {
     if (history.size() != history_.size())
       throw InvalidParameter("AdamsBashforth restore size", static_cast<double>(history.size()),
                              std::to_string(history_.size()));
@@ -210,7 +215,7 @@ class AdamsBashforth {
     end_pass();
   }
 
-  real* slot_ptr(int slot) { return history_.data() + static_cast<std::size_t>(slot) * size_; }
+  Stored* slot_ptr(int slot) { return history_.data() + static_cast<std::size_t>(slot) * size_; }
   // Slot of f_{n-k}, 1 <= k <= slots.
   int past_slot(int k) const { return slots > 0 ? (head_ - k + 4 * slots) % std::max(1, slots) : 0; }
 
@@ -225,14 +230,14 @@ class AdamsBashforth {
   template <int Used, int Components>
   void apply(const Pass& pass, real* __restrict y, const real* __restrict rate, const real* __restrict scale, real dt) {
     constexpr auto b = AdamsBashforthCoefficients<Used>::b;
-    std::array<const real*, Used> f{};
+    std::array<const Stored*, Used> f{};
     for (int k = 1; k < Used; ++k) f[k] = pass.f[static_cast<std::size_t>(k)];
-    real* store = pass.store;  // may be f[slots]: read, then written
+    Stored* store = pass.store;  // may be f[slots]: read, then written
     auto one = [&](Index i, real r) {  // the arithmetic of Pass::increment
       real increment = 0.0;
       increment += b[0] * r;
-      for (int k = 1; k < Used; ++k) increment += b[k] * f[k][i];
-      if constexpr (slots > 0) store[i] = r;
+      for (int k = 1; k < Used; ++k) increment += b[k] * static_cast<real>(f[k][i]);
+      if constexpr (slots > 0) store[i] = static_cast<Stored>(r);
       y[i] += dt * increment;
     };
     if constexpr (Components == 0) {
@@ -262,7 +267,7 @@ class AdamsBashforth {
   }
 
   Index size_ = 0;
-  std::vector<real> history_;
+  std::vector<Stored> history_;
   int head_ = 0;
   int depth_ = 0;
   real dt_ = 0.0;

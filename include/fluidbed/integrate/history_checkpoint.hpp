@@ -12,8 +12,10 @@
 
 namespace fluidbed::integrate {
 
-template <class Writer, int Order>
-void save_history(Writer& out, const std::string& name, const AdamsBashforth<Order>& history) {
+// The ring's record has the stored type's element size, so a float ring is refused by a double
+// one (and the reverse) on load.
+template <class Writer, int Order, class Stored>
+void save_history(Writer& out, const std::string& name, const AdamsBashforth<Order, Stored>& history) {
   out.write(name + ".history", history.raw_history());
   out.write_value(name + ".head", history.raw_head());
   out.write_value(name + ".depth", history.history_depth());
@@ -21,9 +23,9 @@ void save_history(Writer& out, const std::string& name, const AdamsBashforth<Ord
 }
 
 // The history must already have the saved block size (restore_raw checks it, head and depth).
-template <class Reader, int Order>
-void load_history(Reader& in, const std::string& name, AdamsBashforth<Order>& history) {
-  std::vector<real> values;
+template <class Reader, int Order, class Stored>
+void load_history(Reader& in, const std::string& name, AdamsBashforth<Order, Stored>& history) {
+  std::vector<Stored> values;
   in.read(name + ".history", values);
   const int head = in.template read_value<int>(name + ".head");
   const int depth = in.template read_value<int>(name + ".depth");

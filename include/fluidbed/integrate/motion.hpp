@@ -1,8 +1,9 @@
 // Integrators for Newtonian motion (x' = v, v' = a) behind one two-phase interface, so a
 // scene can swap them: before_forces() runs before the forces are evaluated, after_forces()
 // after. Each works on flat blocks (3N positions, 3N velocities, 3N accelerations).
-//   MultistepMotion<AB>: x and v each advanced by an Adams–Bashforth block (SPEC §6.4 applies
-//                        AB3 to the state (x, v) this way); forces at x_n, v_n.
+//   MultistepMotion<AB, Stored>: x and v each advanced by an Adams–Bashforth block (SPEC §6.4
+//                        applies AB3 to the state (x, v) this way); forces at x_n, v_n. Stored
+//                        is the type of the past rates' rings (AB3FloatRingMotion: float).
 //   VelocityVerletMotion: kick–drift–kick; forces at x_{n+1} with v_{n+1/2}.
 //   ExplicitEulerMotion:  x_{n+1} = x_n + dt v_n, v_{n+1} = v_n + dt a_n (first order, reference).
 // `rates_from_forces`: the motion can take F and 1/m instead of a (after_forces_scaled), so
@@ -15,6 +16,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #ifdef _OPENMP
@@ -33,10 +35,13 @@
 
 namespace fluidbed::integrate {
 
-template <int Order>
+template <int Order, class Stored = real>
 class MultistepMotion {
  public:
+  using History = AdamsBashforth<Order, Stored>;
+  // The method's name (the ring's type does not change the method; `ring` names it).
   static constexpr const char* name = Order == 3 ? "AB3" : (Order == 2 ? "AB2" : (Order == 1 ? "AB1" : "AB4"));
+  static constexpr const char* ring = std::is_same_v<Stored, float> ? "float" : "double";
   static constexpr int order = Order;
   static constexpr bool forces_after_drift = false;  // forces are evaluated at (x_n, v_n)
   // after_forces_scaled() forms a = F / m inside the velocity update: the caller keeps no
@@ -107,12 +112,12 @@ class MultistepMotion {
     velocity_.permute(new_to_old, components);
     if (spin_.size() > 0) spin_.permute(new_to_old, components);
   }
-  AdamsBashforth<Order>& spin_history() { return spin_; }
-  const AdamsBashforth<Order>& spin_history() const { return spin_; }
-  AdamsBashforth<Order>& position_history() { return position_; }
-  AdamsBashforth<Order>& velocity_history() { return velocity_; }
-  const AdamsBashforth<Order>& position_history() const { return position_; }
-  const AdamsBashforth<Order>& velocity_history() const { return velocity_; }
+  History& spin_history() { return spin_; }
+  const History& spin_history() const { return spin_; }
+  History& position_history() { return position_; }
+  History& velocity_history() { return velocity_; }
+  const History& position_history() const { return position_; }
+  const History& velocity_history() const { return velocity_; }
   // The derivative histories, for bit-identical restarts (scene/scene_checkpoint.hpp).
   template <class Writer>
   void save_state(Writer& out, const std::string& prefix) const {
@@ -128,7 +133,7 @@ class MultistepMotion {
   }
 
  private:
-  using Pass = typename AdamsBashforth<Order>::Pass;
+  using Pass = typename History::Pass;
 
   template <int Used>
   static void fused(const Pass& px, const Pass& pv, const Pass& pw, real* x, real* v, const real* force,
@@ -203,12 +208,17 @@ class MultistepMotion {
     for (Index k = 0; k < m; ++k) out[3 * k] = out[3 * k + 1] = out[3 * k + 2] = per_particle[k];
   }
 
-  AdamsBashforth<Order> position_;
-  AdamsBashforth<Order> velocity_;
-  AdamsBashforth<Order> spin_;
+  History position_;
+  History velocity_;
+  History spin_;
 };
 
 using AB3Motion = MultistepMotion<3>;
+// AB3 with its past rates (v, F/m, T/I) stored as float: 72 B per particle less memory and 108 B
+// less traffic per particle-step. The sum is formed in double, so each past rate is rounded
+// once, a relative 2^-24 (tests/unit/integrate/adams_bashforth_test.cpp and
+// tests/physics/float_storage_test.cpp bound what that does; docs/performance.md "Session 8").
+using AB3FloatRingMotion = MultistepMotion<3, float>;
 
 // Kick–drift–kick. The accelerations passed to before_forces are those of the previous
 // after_forces (held by the caller), so the scheme needs no history of its own.

@@ -9,7 +9,7 @@
 // runs; without periodic axes no minimum-image arithmetic is done (if constexpr / template
 // dispatch outside the loops). Recipe::history_real (scene/recipes.hpp; float for the paper's
 // recipe) is how the tangential history is stored: float saves 53 B per particle, the law
-// still runs in real (tests/physics/float_history_test.cpp bounds the difference). Tested in
+// still runs in real (tests/physics/float_storage_test.cpp bounds the difference). Tested in
 // tests/unit/scene/dem_engine_test.cpp and tests/physics/dem_*_test.cpp.
 //
 // Threads (Params::threads, OpenMP): the particles are cut into `threads` contiguous chunks of

@@ -11,12 +11,16 @@ namespace fluidbed::scene {
 // The paper's particles: Hertz + Tsuji damping + Mindlin–Tsuji friction, Verlet list, AB3, box walls.
 // The tangential history is stored as float (the law runs in double): 53 B per particle less and
 // about 5 % faster on one core, for a change of at most ~1e-6 relative in an impact's tangential
-// rebound and spin (tests/physics/float_history_test.cpp; docs/performance.md, "Session 6").
+// rebound and spin (tests/physics/float_storage_test.cpp; docs/performance.md, "Session 6").
 // PaperDemRecipeDoubleHistory stores it as double.
+// AB3 keeps its past rates (v, F/m, T/I) as float (the sum runs in double): 72 B per particle
+// less and 2-6 % faster, for at most ~1e-7 relative in an impact's rebound velocity and spin
+// (tests/physics/float_storage_test.cpp; docs/performance.md, "Session 8"). PaperDemRecipeDoubleRing
+// keeps them as double.
 struct PaperDemRecipe {
   using contact_model = contact::HertzMindlinTsuji;
   using broad_phase = search::VerletList;
-  using motion = integrate::AB3Motion;
+  using motion = integrate::AB3FloatRingMotion;
   using history_real = float;
   static constexpr bool walls = true;
 };
@@ -53,5 +57,7 @@ struct WithHistoryReal : Base {
 
 // The paper's recipe with the history stored as double (the reference for the float default).
 using PaperDemRecipeDoubleHistory = WithHistoryReal<PaperDemRecipe, double>;
+// The paper's recipe with AB3's past rates stored as double (the reference for the float ring).
+using PaperDemRecipeDoubleRing = WithMotion<PaperDemRecipe, integrate::AB3Motion>;
 
 }  // namespace fluidbed::scene

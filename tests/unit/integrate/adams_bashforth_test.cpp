@@ -1,4 +1,5 @@
-// Adams–Bashforth: coefficients, convergence order (SPEC §6.2), ramp start, permutation.
+// Adams–Bashforth: coefficients, convergence order (SPEC §6.2), ramp start, permutation, and the
+// float ring (past rates stored as float, the sum in double).
 #include <fluidbed/integrate/adams_bashforth.hpp>
 
 #include <catch2/catch.hpp>
@@ -14,11 +15,11 @@ using fluidbed::integrate::AdamsBashforthCoefficients;
 namespace {
 
 // Integrates y' = lambda y (as a real 2-vector for complex lambda) to T; returns |error|.
-template <int Order>
+template <int Order, class Stored = real>
 double decay_error(std::complex<double> lambda, double dt, bool exact_start) {
   const double T = 2.0;
   const int steps = static_cast<int>(std::lround(T / dt));
-  AdamsBashforth<Order> stepper(2);
+  AdamsBashforth<Order, Stored> stepper(2);
   auto exact = [&](double t) { return std::exp(lambda * t); };
   auto rate_of = [&](std::complex<double> y) { return lambda * y; };
   std::complex<double> y = 1.0;
@@ -43,11 +44,23 @@ double decay_error(std::complex<double> lambda, double dt, bool exact_start) {
   return std::abs(y - exact(steps * dt));
 }
 
-template <int Order>
-double observed_order(std::complex<double> lambda, bool exact_start) {
-  const double e1 = decay_error<Order>(lambda, 0.01, exact_start);
-  const double e2 = decay_error<Order>(lambda, 0.005, exact_start);
+template <int Order, class Stored = real>
+double observed_order(std::complex<double> lambda, bool exact_start, double dt = 0.01) {
+  const double e1 = decay_error<Order, Stored>(lambda, dt, exact_start);
+  const double e2 = decay_error<Order, Stored>(lambda, dt / 2, exact_start);
   return std::log2(e1 / e2);
+}
+
+// y' = f(t) (no feedback from y) from 0 to T with AB3; the ring's type is the only difference.
+template <class Stored>
+double quadrature(double (*f)(double), double dt, int steps) {
+  AdamsBashforth<3, Stored> stepper(1);
+  real y = 0.0;
+  for (int n = 0; n < steps; ++n) {
+    const real rate = f(n * dt);
+    stepper.advance(&y, &rate, dt);
+  }
+  return y;
 }
 
 }  // namespace
@@ -123,4 +136,29 @@ TEST_CASE("AB refuses a changed dt and a non-positive dt", "[integrate]") {
   CHECK_THROWS_WITH(s.advance(&y, &f, 0.2), Catch::Contains("dt"));
   s.reset();
   CHECK_NOTHROW(s.advance(&y, &f, 0.2));
+}
+
+TEST_CASE("AB3 with a float ring: each past rate is rounded once, within its bound", "[integrate]") {
+  STATIC_REQUIRE(sizeof(AdamsBashforth<3, float>::stored_type) == 4);
+  const double dt = 1e-3;
+  const int steps = 10000;  // to T = 10
+  // Rates that float holds exactly (multiples of 1/8): the float ring gives the double ring's bits.
+  auto exact_in_float = [](double t) { return std::floor(8.0 * std::sin(t)) / 8.0; };
+  CHECK(quadrature<float>(+exact_in_float, dt, steps) == quadrature<double>(+exact_in_float, dt, steps));
+  // cos(t): every stored rate is rounded by at most 2^-24 |f|, and AB3 weighs the past rates by
+  // (16 + 5) / 12, so |y_float - y_double| <= steps dt (21/12) 2^-24 max|f| = 1.04e-6. The errors
+  // have random signs, so the actual difference is far below the bound, but not zero.
+  auto cosine = [](double t) { return std::cos(t); };
+  const double difference = std::abs(quadrature<float>(+cosine, dt, steps) - quadrature<double>(+cosine, dt, steps));
+  CHECK(difference <= steps * dt * (21.0 / 12.0) * std::ldexp(1.0, -24));
+  CHECK(difference > 0.0);  // the ring really is float
+}
+
+TEST_CASE("AB3 with a float ring keeps order 3 while truncation dominates", "[integrate]") {
+  // At dt = 0.04 / 0.02 AB3's truncation error at T = 2 (~1e-5 / 1e-6) is at least 10x the float
+  // ring's rounding (~2 (21/12) 2^-24 ~ 2e-7), so the observed order moves by < 0.1 (the same
+  // margin as above). Below dt ~ 0.005 the rounding floor takes over: a float ring buys memory,
+  // not accuracy beyond ~1e-7 relative (docs/performance.md "Session 8").
+  CHECK(observed_order<3, float>(-1.0, true, 0.04) == Approx(3.0).margin(0.1));
+  CHECK(observed_order<3, float>(-1.0, true, 0.04) == Approx(observed_order<3, double>(-1.0, true, 0.04)).margin(0.02));
 }

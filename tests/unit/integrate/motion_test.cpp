@@ -84,15 +84,17 @@ TEST_CASE("AB3 is stable up to 0.7236 on the imaginary axis and damps inside it"
         Approx(std::pow(1.0 - 5.87e-4, 1000)).epsilon(0.005));
 }
 
-TEST_CASE("AB3's fused particle pass gives the bits of the separate passes", "[integrate]") {
+TEMPLATE_TEST_CASE("AB3's fused particle pass gives the bits of the separate passes", "[integrate]", integ::AB3Motion,
+                   integ::AB3FloatRingMotion) {
   // The engine's after_forces_fused (one vectorised pass over x, v and w, in tiles of 64
   // particles, cut into thread ranges) against after_forces_scaled + spin_after_forces_scaled:
   // per value the same arithmetic, so equal bits, through the AB1 -> AB2 -> AB3 ramp. 130
-  // particles: two whole tiles and a partial one; 2 threads cut inside a tile.
+  // particles: two whole tiles and a partial one; 2 threads cut inside a tile. The same with the
+  // rings stored as float (both passes round the same stored rates).
   constexpr fluidbed::Index n = 130, values = 3 * n;
   const real dt = 1e-3;
   for (int threads : {1, 2}) {
-    integ::AB3Motion fused, separate;
+    TestType fused, separate;
     fused.resize(values, values);
     separate.resize(values, values);
     std::vector<real> x(values), v(values), w(values), inverse_mass(n), inverse_inertia(n);

@@ -1,8 +1,11 @@
-// The tangential history stored as float (scene::WithHistoryReal<Recipe, float>): the contact
-// law still runs in double on a copy, and only the stored spring elongation is rounded once per
-// step. Oblique impacts through DemEngine, on the floor wall (wall loop) and between two
-// particles (both pair kernels), in the sticking, microslip and gross-sliding regimes, must give
-// the double-history results within the bound that rounding allows.
+// Storage in float where the arithmetic stays double, through DemEngine:
+// - the tangential history (scene::WithHistoryReal<Recipe, float>): the contact law runs in
+//   double on a copy, and only the stored spring elongation is rounded once per step;
+// - AB3's rings of past rates (integrate::AB3FloatRingMotion): the AB sum runs in double, and
+//   each past rate (v, F/m, T/I) is rounded once, when it is stored.
+// Oblique impacts on the floor wall (wall loop) and between two particles (both pair kernels),
+// in the sticking, microslip and gross-sliding regimes, must give the double results within the
+// bound that rounding allows.
 #include <fluidbed/contact/restitution.hpp>
 #include <fluidbed/core/constants.hpp>
 #include <fluidbed/scene/dem_engine.hpp>
@@ -12,6 +15,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 using namespace fluidbed;
 
@@ -19,6 +23,8 @@ namespace {
 
 using FloatHistory = scene::WithHistoryReal<scene::PaperDemRecipe, float>;
 using DoubleHistory = scene::PaperDemRecipeDoubleHistory;
+using FloatRing = scene::WithMotion<scene::PaperDemRecipe, integrate::AB3FloatRingMotion>;
+using DoubleRing = scene::PaperDemRecipeDoubleRing;
 
 struct Rebound {
   double tangential_restitution;  // v_t' / v_t of the (first) particle
@@ -103,4 +109,35 @@ TEST_CASE("float history: both pair kernels give the same oblique pair impact", 
     CHECK(b.tangential_restitution == Approx(a.tangential_restitution).epsilon(1e-9));
     CHECK(b.spin == Approx(a.spin).epsilon(1e-9));
   }
+}
+
+TEST_CASE("float AB3 rings: impacts match the double-ring results", "[physics][dem][friction]") {
+  STATIC_REQUIRE(std::is_same_v<scene::DemEngine<FloatRing>::Motion::History::stored_type, float>);
+  STATIC_REQUIRE(std::is_same_v<scene::DemEngine<DoubleRing>::Motion::History::stored_type, double>);
+  // Bound: AB3 adds dt (-16 f_{n-1} + 5 f_{n-2}) / 12 of past rates, each rounded once to float
+  // (relative 2^-24), so a velocity gains at most (21/12) 2^-24 sum_k dt |a_k| = 1.0e-7 of the
+  // integral of |a| over the impact. Normal: that integral is (1 + e) v_n, so |de_n| <= 2.1e-7.
+  // Tangential: |F_t| <= mu F_n bounds it by mu (1 + e) v_n, i.e. |de_t| <= 1.0e-7 mu (1 + e) /
+  // tan(angle) (4e-7 at 3 deg), and the spin by 2.5 / r of the same impulse: |d omega| <= 1.0e-7 x
+  // 2.5 mu (1 + e) v_n / r (the torque's lever arm is <= r, I = 0.4 m r^2). The position ring
+  // rounds v the same way: before the contact that only shifts its onset, during the contact it
+  // perturbs the overlap by <= 1.0e-7 of the distance travelled in it, a similar relative change
+  // of the force. The checks allow 3x the velocity channel's bound for it. A float that leaked into
+  // the sum itself (all of f_n rounded) or a stale ring slot is orders of magnitude outside.
+  constexpr double mu = 0.1, e = 0.986, r = 75e-6, channel = (21.0 / 12.0) * 5.9604644775390625e-8;
+  for (const bool wall : {true, false})
+    for (const double angle : {0.0, 3.0, 10.0, 30.0, 60.0}) {
+      const Rebound d = oblique<DoubleRing>(angle, wall);
+      const Rebound f = oblique<FloatRing>(angle, wall);
+      const double theta = angle * pi / 180.0, vn = 0.1 * std::cos(theta);
+      std::printf("float ring, %s, %2.0f deg: e_n %.10f vs %.10f, e_t %.10f vs %.10f, omega %.7f vs %.7f rad/s\n",
+                  wall ? "wall" : "pair", angle, f.normal_restitution, d.normal_restitution,
+                  f.tangential_restitution, d.tangential_restitution, f.spin, d.spin);
+      INFO((wall ? "wall" : "pair") << " impact at " << angle << " deg");
+      CHECK(d.normal_restitution > 0.9);  // the impact happened (friction and the pair's spin lower e_n)
+      CHECK(std::abs(f.normal_restitution - d.normal_restitution) <= 3 * channel * (1 + e));
+      if (angle == 0.0) continue;  // head-on: no tangential motion
+      CHECK(std::abs(f.tangential_restitution - d.tangential_restitution) <= 3 * channel * mu * (1 + e) / std::tan(theta));
+      CHECK(std::abs(f.spin - d.spin) <= 3 * channel * 2.5 * mu * (1 + e) * vn / r);
+    }
 }
