@@ -87,10 +87,12 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   const double contacts = double(engine.contact_count()) / double(store.size());
   const double pair_contacts = double(engine.pair_contact_count()) / double(store.size());
   std::printf("particles %lld, steps %lld, threads %d, %.3f s wall, %.3f s CPU, %.3e particle-steps/s wall, %.3e per CPU "
-              "second, %.2f contacts/particle (%.2f pairs/particle), %lld rebuilds, %.2f candidate pairs/particle\n",
+              "second, %.2f contacts/particle (%.2f pairs/particle), %lld rebuilds, %.2f candidate pairs/particle, "
+              "%lld seam rows (pairs across a thread chunk boundary, run after the chunks)\n",
               (long long)store.size(), steps, threads, seconds, cpu_seconds, rate, cpu_rate, contacts, pair_contacts,
               (long long)(engine.list_rebuilds() - rebuilds0),
-              double(engine.broad_phase().pair_count()) / double(std::max<Index>(1, store.size())));
+              double(engine.broad_phase().pair_count()) / double(std::max<Index>(1, store.size())),
+              (long long)engine.seam_rows());
   const long rss_end = status_kib("VmRSS"), peak_end = status_kib("VmHWM");
   std::printf("memory [KiB]: after construction RSS %ld (peak %ld), after the warm-up's first step %ld (peak %ld), at the end %ld "
               "(peak %ld, %.0f B/particle)\n",

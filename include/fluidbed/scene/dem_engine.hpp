@@ -13,11 +13,11 @@
 // tests/unit/scene/dem_engine_test.cpp and tests/physics/dem_*_test.cpp.
 //
 // Threads (Params::threads, OpenMP): the particles are cut into `threads` contiguous chunks of
-// equal pair work at each list rebuild. Chunk 0 adds its pair forces straight into the store,
-// chunk t > 0 into its own buffer spanning only the indices its pairs touch (cell-sorted
-// particles keep that window near the chunk); the buffers are then added per particle in
-// chunk order. No atomics, and the sums are bit-identical run to run for a fixed `threads`
-// (one chunk: the serial order exactly). Measured in docs/performance.md.
+// equal pair work at each list rebuild (scene/chunk_partition.hpp). Each thread adds the pair
+// forces of its chunk's interior rows, which touch only the chunk's own particles, straight into
+// the store; the seam rows, whose pairs cross a chunk boundary, follow. No atomics and no force
+// buffers, and the sums are bit-identical run to run for a fixed `threads` (one chunk: the
+// serial order exactly). Measured in docs/performance.md.
 //
 // Pair kernels (Params::pair_kernel, same sums in the same order): single_pass evaluates
 // contact by contact over the candidate list; blocked tests a block of candidates, evaluates
@@ -30,6 +30,7 @@
 #include <fluidbed/core/error.hpp>
 #include <fluidbed/particles/material.hpp>
 #include <fluidbed/particles/particle_store.hpp>
+#include <fluidbed/scene/chunk_partition.hpp>
 #include <fluidbed/scene/contact_history.hpp>
 #include <fluidbed/scene/dem_guards.hpp>
 #include <fluidbed/scene/pair_kernel.hpp>
@@ -263,7 +264,10 @@ class DemEngine {
   Index list_rebuilds() const { return rebuilds_; }
   // Chunks (OpenMP threads) of the force loops, and of the last rebuild's partition.
   int threads() const { return threads_; }
-  int force_chunks() const { return static_cast<int>(chunk_begin_.size()) - 1; }
+  int force_chunks() const { return partition_.chunks(); }
+  // Rows of the pair list whose pairs cross a chunk boundary (run after the chunks' interiors).
+  Index seam_rows() const { return partition_.seam_rows(); }
+  const ChunkPartition& pair_partition() const { return partition_; }
   long long step_count() const { return step_; }
   real time() const { return static_cast<real>(step_) * params_.dt; }
   const Params& params() const { return params_; }
@@ -607,37 +611,13 @@ class DemEngine {
   // Fewer particles than this per chunk: the chunks' set-up costs more than the threads save.
   static constexpr Index min_particles_per_chunk = 2000;
 
-  // Cuts the particles into contiguous chunks of about equal work (candidates + particles) and
-  // records, for chunk t > 0, the index window [lo, hi) its pairs write to.
+  // Cuts the particles into contiguous chunks of about equal work (candidates + particles), each
+  // with its interior and seam rows (scene/chunk_partition.hpp).
   void partition_pairs() {
     const Index n = store_.size();
-    const auto& off = broad_phase_.offsets();
     const auto& nb = broad_phase_.neighbors();
     const int team = static_cast<int>(std::max<Index>(1, std::min<Index>(threads_, n / min_particles_per_chunk)));
-    chunk_begin_.assign(static_cast<std::size_t>(team + 1), n);
-    chunk_begin_[0] = 0;
-    const Index work = off[static_cast<std::size_t>(n)] + n;
-    Index i = 0;
-    for (int t = 1; t < team; ++t) {
-      const Index target = work * t / team;
-      while (i < n && off[static_cast<std::size_t>(i)] + i < target) ++i;
-      chunk_begin_[static_cast<std::size_t>(t)] = i;
-    }
-    if (buffers_.size() < static_cast<std::size_t>(team)) buffers_.resize(static_cast<std::size_t>(team));
-    for (int t = 1; t < team; ++t) {
-      ForceBuffer& b = buffers_[static_cast<std::size_t>(t)];
-      const Index i0 = chunk_begin_[static_cast<std::size_t>(t)], i1 = chunk_begin_[static_cast<std::size_t>(t + 1)];
-      b.lo = i0;
-      b.hi = i1;
-      for (Index k = off[static_cast<std::size_t>(i0)]; k < off[static_cast<std::size_t>(i1)]; ++k) {
-        const Index j = nb[static_cast<std::size_t>(k)];
-        b.lo = std::min(b.lo, j);
-        b.hi = std::max(b.hi, j + 1);
-      }
-      b.force.resize(static_cast<std::size_t>(3 * (b.hi - b.lo)));
-      if constexpr (integrates_rotation) b.torque.resize(static_cast<std::size_t>(3 * (b.hi - b.lo)));
-    }
-    for (std::size_t t = static_cast<std::size_t>(team); t < buffers_.size(); ++t) buffers_[t] = ForceBuffer{};
+    partition_.build(broad_phase_.offsets(), nb, n, team);
     // The pair kernel indexes with 32-bit ints (what GCC can gather with).
     const double reach = std::max(3.0 * double(n), double(std::max(1, history_size)) * double(nb.size()));
     if (reach >= 2147483647.0)
@@ -669,7 +649,7 @@ class DemEngine {
   // Threads for the history snapshot and restore of a rebuild (few particles: one).
   int rebuild_threads() const { return store_.size() >= 20000 ? threads_ : 1; }
 
-  int chunk_count() const { return chunk_begin_.size() > 1 ? static_cast<int>(chunk_begin_.size()) - 1 : 1; }
+  int chunk_count() const { return std::max(1, partition_.chunks()); }
 
   void reset_forces() {
     const Index n = store_.size();
@@ -690,10 +670,12 @@ class DemEngine {
     if constexpr (integrates_rotation) store_.torque.setZero();
   }
 
-  // Pair forces of chunk `chunk` (scene/pair_kernel.hpp); `force`/`torque` hold 3 reals per
-  // particle from index `base`.
+  // Pair forces of rows [i0, i1) (scene/pair_kernel.hpp), with thread `chunk`'s scratch blocks.
   template <bool Periodic>
-  Index pair_range(int chunk, real* force, real* torque, Index base) {
+  Index pair_range(int chunk, Index i0, Index i1) {
+    real* force = store_.force.data();
+    real* torque = store_.torque.data();
+    const Index base = 0;
     typename Kernel::Inputs in;
     in.offsets = broad_phase_.offsets().data();
     in.neighbors = broad_phase_.neighbors().data();
@@ -708,8 +690,6 @@ class DemEngine {
     in.dt = params_.dt;
     in.domain = &domain_;
     in.model = &model_;
-    const Index i0 = chunk_begin_[static_cast<std::size_t>(chunk)];
-    const Index i1 = chunk_begin_[static_cast<std::size_t>(chunk + 1)];
     if (!blocked_) return Kernel::template direct<Periodic>(in, i0, i1, force, torque, base);
     auto& block = blocks_[static_cast<std::size_t>(chunk)];
     if constexpr (!has_walls) {
@@ -730,7 +710,7 @@ class DemEngine {
             if (end > k) touching_walls += WallKernel::blocked(walls, k, end, wall_block, f, t);
             k = end;
           });
-      wall_contacts_by_chunk_[static_cast<std::size_t>(chunk)] = touching_walls;
+      wall_contacts_by_chunk_[static_cast<std::size_t>(chunk)] += touching_walls;
       return pairs;
     }
   }
@@ -751,41 +731,36 @@ class DemEngine {
         }
     };
     if (team == 1) {
-      if (chunk_begin_.size() < 2) chunk_begin_ = {0, store_.size()};
       if (blocks_.empty()) blocks_.resize(1);
-      pair_contacts_ = pair_range<Periodic>(0, store_.force.data(), store_.torque.data(), 0);
+      pair_contacts_ = pair_range<Periodic>(0, 0, store_.size());
       count_wall_contacts();
       return;
     }
+    // The chunks' interiors at once, then the seams (at once where their windows are disjoint).
+    const ChunkPartition& part = partition_;
+    const int seams = static_cast<int>(part.seams.size());
     Index contacts = 0;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static, 1) num_threads(team) reduction(+ : contacts)
+#pragma omp parallel num_threads(team) reduction(+ : contacts)
 #endif
-    for (int t = 0; t < team; ++t) {
-      if (t == 0) {
-        contacts += pair_range<Periodic>(0, store_.force.data(), store_.torque.data(), 0);
-      } else {
-        ForceBuffer& b = buffers_[static_cast<std::size_t>(t)];
-        std::fill(b.force.begin(), b.force.end(), 0.0);
-        if constexpr (integrates_rotation) std::fill(b.torque.begin(), b.torque.end(), 0.0);
-        contacts += pair_range<Periodic>(t, b.force.data(), b.torque.data(), b.lo);
-      }
-    }
-    // Per particle, the buffers in chunk order: the same sums whichever thread ran what.
-    const Index n = store_.size();
-    real* force = store_.force.data();
-    real* torque = store_.torque.data();
+    {
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(team)
+#pragma omp for schedule(static, 1)
 #endif
-    for (Index i = 0; i < n; ++i) {
-      for (int t = 1; t < team; ++t) {
-        const ForceBuffer& b = buffers_[static_cast<std::size_t>(t)];
-        if (i < b.lo || i >= b.hi) continue;
-        const std::size_t at = static_cast<std::size_t>(3 * (i - b.lo));
-        for (int a = 0; a < 3; ++a) force[3 * i + a] += b.force[at + a];
-        if constexpr (integrates_rotation)
-          for (int a = 0; a < 3; ++a) torque[3 * i + a] += b.torque[at + a];
+      for (int t = 0; t < team; ++t)
+        contacts += pair_range<Periodic>(t, part.inner_begin[static_cast<std::size_t>(t)], part.inner_end[static_cast<std::size_t>(t)]);
+      if (part.seams_disjoint) {
+#ifdef _OPENMP
+#pragma omp for schedule(static, 1)
+#endif
+        for (int t = 0; t < seams; ++t)
+          contacts += pair_range<Periodic>(t, part.seams[static_cast<std::size_t>(t)].first, part.seams[static_cast<std::size_t>(t)].last);
+      } else {
+#ifdef _OPENMP
+#pragma omp single
+#endif
+        for (int t = 0; t < seams; ++t)
+          contacts += pair_range<Periodic>(0, part.seams[static_cast<std::size_t>(t)].first, part.seams[static_cast<std::size_t>(t)].last);
       }
     }
     pair_contacts_ = contacts;
@@ -806,9 +781,9 @@ class DemEngine {
 #pragma omp parallel for schedule(static, 1) num_threads(team) if (team > 1) reduction(+ : contacts)
 #endif
     for (int t = 0; t < team; ++t) {
-      // Candidates of the particles [chunk_begin_[t], chunk_begin_[t + 1]).
-      const auto lo = static_cast<std::int32_t>(team > 1 ? chunk_begin_[static_cast<std::size_t>(t)] : 0);
-      const auto hi = static_cast<std::int32_t>(team > 1 ? chunk_begin_[static_cast<std::size_t>(t + 1)] : store_.size());
+      // Candidates of the particles of chunk t.
+      const auto lo = static_cast<std::int32_t>(team > 1 ? partition_.begin[static_cast<std::size_t>(t)] : 0);
+      const auto hi = static_cast<std::int32_t>(team > 1 ? partition_.begin[static_cast<std::size_t>(t + 1)] : store_.size());
       const auto k0 = static_cast<std::size_t>(std::lower_bound(owner, owner + count, lo) - owner);
       const auto k1 = static_cast<std::size_t>(std::lower_bound(owner, owner + count, hi) - owner);
       contacts += WallKernel::direct(in, k0, k1, store_.force.data(), store_.torque.data());
@@ -885,14 +860,8 @@ class DemEngine {
   Index rebuilds_ = 0;
   Index pair_contacts_ = 0, wall_contacts_ = 0;
   bool force_rebuild_ = false;
-  // Chunk t > 0's pair forces and torques on particles [lo, hi), 3 reals each.
-  struct ForceBuffer {
-    Index lo = 0, hi = 0;
-    std::vector<real> force, torque;
-  };
   int threads_ = 1;
-  std::vector<Index> chunk_begin_;
-  std::vector<ForceBuffer> buffers_;
+  ChunkPartition partition_;  // the pair loop's chunks, interiors and seams
   std::vector<typename Kernel::Block> blocks_;  // per chunk
   std::vector<std::uint8_t> touching_;   // per pair candidate (blocked kernel, recipes with history)
   bool blocked_ = false;                 // Params::pair_kernel resolved

@@ -1,5 +1,6 @@
 // DemEngine with OpenMP chunks (Params::threads): bit-identical run to run for a fixed thread
-// count, and equal to the serial run up to the round-off of re-associated force sums.
+// count, and equal to the serial run up to the round-off of re-associated force sums; also on
+// an unsorted bed, whose seams (scene/chunk_partition.hpp) are most of the rows.
 #include "jammed_block.hpp"
 
 #include <fluidbed/particles/packing.hpp>
@@ -8,30 +9,51 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
 using namespace fluidbed;
 
 namespace {
 
-// Two threads only: the test machines have two cores, and an oversubscribed OpenMP team spends
-// its time spinning in barriers.
-// A jammed, jostling block of 4000 paper particles: spheres grown by 5 % after a lattice
-// placement (so most neighbours overlap at once) with random velocities, in a walled box.
+// Two threads, but for one 3-thread case: the test machines have two cores, and an
+// oversubscribed OpenMP team spends its time in barriers.
+// A jammed, jostling block of paper particles (4000 unless said): spheres grown by 5 % after a
+// lattice placement (so most neighbours overlap at once) with random velocities, in a walled box.
 template <class Recipe>
 struct Run {
   Matrix3X position, velocity, angular_velocity;
-  Index contacts = 0, rebuilds = 0;
+  Index contacts = 0, rebuilds = 0, seam_rows = 0;
   int chunks = 0;
+  bool seams_disjoint = true;
 };
 
+// The block's particles in a random order (the engine keeps it when it never sorts).
+particles::ParticleStore shuffled(const particles::ParticleStore& p, std::uint64_t seed) {
+  std::vector<Index> order(static_cast<std::size_t>(p.size()));
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Index>(i);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(seed));
+  particles::ParticleStore q;
+  q.resize(p.size());
+  for (Index i = 0; i < p.size(); ++i) {
+    const Index from = order[static_cast<std::size_t>(i)];
+    q.set_sphere(i, p.position.col(from), p.radius(from), p.mass(from) / sphere_volume(p.radius(from)));
+    q.velocity.col(i) = p.velocity.col(from);
+    q.id[static_cast<std::size_t>(i)] = p.id[static_cast<std::size_t>(from)];
+  }
+  return q;
+}
+
+// count particles; unsorted: shuffled and never re-sorted.
 template <class Recipe>
-Run<Recipe> run(int threads) {
-  test::JammedBlock block = test::jammed_block(4000, 8e-3, 7);
+Run<Recipe> run(int threads, Index count = 4000, bool unsorted = false) {
+  test::JammedBlock block = test::jammed_block(count, 2e-6 * real(count), 7);
   typename scene::DemEngine<Recipe>::Params params;
   params.threads = threads;
   params.skin = 3e-6;  // rebuild (and every 2nd time reorder) often, so partitions are redone
-  params.sort_every_rebuilds = 2;
+  params.sort_every_rebuilds = unsorted ? 0 : 2;
+  if (unsorted) block.particles = shuffled(block.particles, 13);
   scene::DemEngine<Recipe> engine(block.particles, block.materials, block.domain, params);
   for (int n = 0; n < 80; ++n) engine.step();
   Run<Recipe> out;
@@ -48,19 +70,26 @@ Run<Recipe> run(int threads) {
   out.contacts = engine.pair_contact_count();
   out.rebuilds = engine.list_rebuilds();
   out.chunks = engine.force_chunks();
+  out.seam_rows = engine.seam_rows();
+  out.seams_disjoint = engine.pair_partition().seams_disjoint;
   return out;
 }
 
 template <class Recipe>
-void check_threads() {
-  const auto serial = run<Recipe>(1);
-  const auto two = run<Recipe>(2);
-  const auto two_again = run<Recipe>(2);
+void check_threads(int threads = 2, Index count = 4000, bool unsorted = false) {
+  const auto serial = run<Recipe>(1, count, unsorted);
+  const auto two = run<Recipe>(threads, count, unsorted);
+  const auto two_again = run<Recipe>(threads, count, unsorted);
   REQUIRE(serial.chunks == 1);
   REQUIRE(serial.contacts > 1000);  // still jammed at the end: the pair loop has real work
   REQUIRE(serial.rebuilds > 3);
 #ifdef _OPENMP
-  REQUIRE(two.chunks == 2);
+  REQUIRE(two.chunks == threads);
+  REQUIRE(two.seam_rows > 0);  // the seams' pass ran
+  if (unsorted) {
+    CHECK(two.seam_rows > count / 2);  // neighbours anywhere: most rows cross a boundary
+    CHECK_FALSE(two.seams_disjoint);   // and the seams run one after the other
+  }
 #endif
   // Bit-identical for a fixed thread count: exact equality, no tolerance.
   CHECK((two.position.array() == two_again.position.array()).all());
@@ -79,4 +108,10 @@ void check_threads() {
 TEST_CASE("threaded pair loop: bit-identical per thread count, equal to serial up to round-off", "[scene][threads]") {
   SECTION("paper recipe (history, torques)") { check_threads<scene::PaperDemRecipe>(); }
   SECTION("frictionless recipe") { check_threads<scene::FrictionlessDemRecipe>(); }
+}
+
+TEST_CASE("threaded pair loop on an unsorted bed: seams in one pass, still equal to serial", "[scene][threads]") {
+  // 3 chunks (6000 particles, >= 2000 each) on a shuffled bed that is never re-sorted: the seams'
+  // windows overlap, so they run one after another (the single-thread path of the seam pass).
+  check_threads<scene::PaperDemRecipe>(3, 6000, true);
 }

@@ -1,0 +1,103 @@
+// How DemEngine's threaded pair loop cuts the rows of a half pair list (row i: the candidates
+// listed under particle i) so that no two threads add into the same particle's force, with no
+// atomics and no per-thread force buffers:
+// - the rows are cut into `team` contiguous chunks of about equal work (candidates + rows);
+// - chunk t's interior rows [inner_begin[t], inner_end[t]) write only to particles of the chunk
+//   itself, so the threads run their interiors at once, straight into the shared arrays;
+// - the rows left between two interiors (a seam: rows whose pairs cross a chunk boundary) run
+//   afterwards. With cell-sorted particles a seam is a layer of cells, a few hundred rows of
+//   10^5, and the seams of different boundaries touch disjoint windows, so they too run at once.
+// Each particle's sum has one fixed order for a given `team`, whichever thread runs what.
+// Tested in tests/unit/scene/chunk_partition_test.cpp; used by scene/dem_engine.hpp.
+#pragma once
+
+#include <fluidbed/core/types.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+namespace fluidbed::scene {
+
+struct ChunkPartition {
+  // Rows [first, last) around one chunk boundary; their pairs write to particles [lo, hi).
+  struct Seam {
+    Index first = 0, last = 0, lo = 0, hi = 0;
+  };
+  std::vector<Index> begin{0, 0};  // chunk t: rows [begin[t], begin[t + 1])
+  std::vector<Index> inner_begin{0}, inner_end{0};
+  std::vector<Seam> seams;         // seams[t]: between chunks t and t + 1
+  bool seams_disjoint = true;      // no two seams write the same particle: they may run at once
+
+  int chunks() const { return static_cast<int>(begin.size()) - 1; }
+  Index seam_rows() const {
+    Index rows = 0;
+    for (const Seam& s : seams) rows += s.last - s.first;
+    return rows;
+  }
+
+  // `offsets` (n + 1 entries) and `neighbors`: the half list's rows; `team` >= 1 chunks.
+  void build(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors, Index n, int team) {
+    team = std::max(1, team);
+    begin.assign(static_cast<std::size_t>(team + 1), n);
+    begin[0] = 0;
+    const Index work = offsets[static_cast<std::size_t>(n)] + n;
+    Index i = 0;
+    for (int t = 1; t < team; ++t) {
+      const Index target = work * t / team;
+      while (i < n && offsets[static_cast<std::size_t>(i)] + i < target) ++i;
+      begin[static_cast<std::size_t>(t)] = i;
+    }
+    // Rows that write below or above their chunk (a particle's row also writes itself).
+    auto writes_below = [&](Index row, Index bound) {
+      for (Index k = offsets[static_cast<std::size_t>(row)]; k < offsets[static_cast<std::size_t>(row + 1)]; ++k)
+        if (neighbors[static_cast<std::size_t>(k)] < bound) return true;
+      return false;
+    };
+    auto writes_above = [&](Index row, Index bound) {
+      for (Index k = offsets[static_cast<std::size_t>(row)]; k < offsets[static_cast<std::size_t>(row + 1)]; ++k)
+        if (neighbors[static_cast<std::size_t>(k)] >= bound) return true;
+      return false;
+    };
+    inner_begin.assign(static_cast<std::size_t>(team), 0);
+    inner_end.assign(static_cast<std::size_t>(team), n);
+    for (int t = 0; t < team; ++t) {
+      const Index b0 = begin[static_cast<std::size_t>(t)], b1 = begin[static_cast<std::size_t>(t + 1)];
+      // The interior starts after the chunk's last row that writes below it ...
+      Index a = b0;
+      if (t > 0)
+        for (Index r = b0; r < b1; ++r)
+          if (writes_below(r, b0)) a = r + 1;
+      // ... and ends at its first row after that which writes above it.
+      Index z = b1;
+      if (t + 1 < team)
+        for (Index r = a; r < b1; ++r)
+          if (writes_above(r, b1)) {
+            z = r;
+            break;
+          }
+      inner_begin[static_cast<std::size_t>(t)] = a;
+      inner_end[static_cast<std::size_t>(t)] = std::max(a, z);
+    }
+    seams.assign(static_cast<std::size_t>(team - 1), Seam{});
+    seams_disjoint = true;
+    Index written = 0;  // end of the highest window so far
+    for (int t = 0; t + 1 < team; ++t) {
+      Seam& s = seams[static_cast<std::size_t>(t)];
+      s.first = inner_end[static_cast<std::size_t>(t)];
+      s.last = inner_begin[static_cast<std::size_t>(t + 1)];
+      s.lo = s.first;
+      s.hi = s.last;
+      for (Index k = offsets[static_cast<std::size_t>(s.first)]; k < offsets[static_cast<std::size_t>(s.last)]; ++k) {
+        const Index j = neighbors[static_cast<std::size_t>(k)];
+        s.lo = std::min(s.lo, j);
+        s.hi = std::max(s.hi, j + 1);
+      }
+      if (s.first == s.last) continue;
+      if (s.lo < written) seams_disjoint = false;
+      written = std::max(written, s.hi);
+    }
+  }
+};
+
+}  // namespace fluidbed::scene
