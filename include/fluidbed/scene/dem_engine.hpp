@@ -502,15 +502,17 @@ class DemEngine {
     // as a run failure (step, particle id, quantity) rather than as a search input error.
     if (!first) check_state();
     if constexpr (has_history) {
-      pair_snapshot_.capture(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.id, true,
-                             rebuild_threads());
+      // Keyed by index, so the restore below reads the rows in order (the sort's `order` maps back).
+      pair_snapshot_.capture_by_index(broad_phase_.offsets(), broad_phase_.neighbors(), pair_history_, store_.size(),
+                                      rebuild_threads());
       if constexpr (has_walls) wall_snapshot_.capture(wall_offsets(), wall_index_, wall_history_, store_.id, false);
       // The snapshot holds what survives; the old per-candidate arrays go before the build.
       std::vector<HistoryReal>().swap(pair_history_);
       std::vector<std::uint8_t>().swap(touching_);
     }
+    std::vector<Index> order;  // new index -> index before this rebuild (empty: not reordered)
     if (params_.sort_every_rebuilds > 0 && rebuilds_ % params_.sort_every_rebuilds == 0) {
-      const std::vector<Index> order = broad_phase_.cell_order(store_.position, store_.radius, domain_);
+      order = broad_phase_.cell_order(store_.position, store_.radius, domain_);
       store_.permute(order);
       motion_.permute(order, 3);
       if constexpr (!rates_from_forces) {
@@ -518,6 +520,7 @@ class DemEngine {
         if constexpr (integrates_rotation) permute_columns(angular_acceleration_, order);
       }
     }
+    if (!has_history || pair_snapshot_.size() == 0) std::vector<Index>().swap(order);  // no restore needs it
     broad_phase_.build(store_.position, store_.radius, domain_);
     if (params_.return_memory_on_rebuild) release_free_heap();  // before the history is allocated again
     ++rebuilds_;
@@ -534,11 +537,12 @@ class DemEngine {
 #else
         (void)team;
 #endif
-        for (Index i = 0; i < n; ++i)
+        for (Index i = 0; i < n; ++i) {
+          // The snapshot's keys are the indices before the sort.
+          auto before = [&](Index j) { return order.empty() ? j : order[static_cast<std::size_t>(j)]; };
           for (Index k = off[i]; k < off[i + 1]; ++k)
-            pair_snapshot_.restore(store_.id[static_cast<std::size_t>(i)],
-                                   store_.id[static_cast<std::size_t>(nb[static_cast<std::size_t>(k)])],
-                                   pair_history_.data() + k * history_size);
+            pair_snapshot_.restore(before(i), before(nb[static_cast<std::size_t>(k)]), pair_history_.data() + k * history_size);
+        }
       }
       pair_snapshot_.clear();
     }
@@ -637,11 +641,14 @@ class DemEngine {
         return;
       }
       const std::size_t m = broad_phase_.neighbors().size();
-      touching_.assign(m, 0);
+      touching_.resize(m);
+      const HistoryReal* h = pair_history_.data();
+      std::uint8_t* flag = touching_.data();
+      // Integer ORs, no branch: the flags of a settled bed are unpredictable (about half set).
       for (std::size_t k = 0; k < m; ++k) {
-        bool set = false;
-        for (int c = 0; c < history_size; ++c) set = set || pair_history_[k * history_size + c] != 0.0;
-        touching_[k] = set ? 1 : 0;
+        unsigned set = 0;
+        for (int c = 0; c < history_size; ++c) set |= static_cast<unsigned>(h[k * history_size + c] != HistoryReal(0));
+        flag[k] = static_cast<std::uint8_t>(set);
       }
     }
   }
