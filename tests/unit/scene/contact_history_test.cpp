@@ -89,3 +89,24 @@ TEST_CASE("a snapshot taken on 2 threads restores what one thread's does", "[sce
   CHECK(one.size() == active);
   CHECK(mismatches == 0);
 }
+
+TEST_CASE("a snapshot keyed by index restores by the capture-time indices", "[scene]") {
+  // The engine's rebuild: capture keyed by index, reorder (new index e was old index order[e]),
+  // restore with order[e]. The same histories as a capture keyed by ids, found in either order.
+  const std::vector<Index> offsets{0, 2, 3, 3};
+  const std::vector<std::int32_t> neighbors{1, 2, 2};  // pairs (0,1), (0,2), (1,2)
+  const std::vector<real> history{1, 2, 3, 0, 0, 0, 7, 8, 9};
+  HistorySnapshot<3> snap;
+  snap.capture_by_index(offsets, neighbors, history, 3);
+  CHECK(snap.size() == 2);  // (0,2) never touched
+  const std::vector<Index> order{2, 0, 1};  // new 0 = old 2, new 1 = old 0, new 2 = old 1
+  real out[3];
+  snap.restore(order[2], order[1], out);  // new pair (2, 1) = old (1, 0)
+  CHECK(out[0] == 1);
+  CHECK(out[2] == 3);
+  snap.restore(order[0], order[2], out);  // new pair (0, 2) = old (2, 1)
+  CHECK(out[1] == 8);
+  snap.restore(order[0], order[1], out);  // new pair (0, 1) = old (2, 0): no history
+  CHECK(out[0] == 0);
+  CHECK(out[2] == 0);
+}
