@@ -22,9 +22,11 @@
 #include <fluidbed/core/constants.hpp>
 #include <fluidbed/core/error.hpp>
 #include <fluidbed/core/types.hpp>
+#include <fluidbed/coupling/reaction_scatter.hpp>
 #include <fluidbed/drag/reynolds.hpp>
 #include <fluidbed/voidage/transfer_weights.hpp>
 
+#include <algorithm>
 #include <exception>
 #include <string>
 
@@ -86,11 +88,14 @@ class InterphaseForces {
   // Adds the drag and pressure-gradient forces to particle_force (3 x N, N particles) and the
   // drag reaction to cell_force_density (3 x C, C cells); both must be sized and are not zeroed.
   // The gather and the drag law run particle by particle on up to `threads` OpenMP threads; the
-  // reaction is scattered to the cells afterwards in particle order, so every sum, and the result,
-  // is the same bit for bit whatever the thread count.
+  // reaction is scattered to the cells afterwards, each cell's sum in particle order
+  // (coupling/reaction_scatter.hpp, which indexes the weights by cell here), so every sum, and
+  // the result, is the same bit for bit whatever the thread count. `same_weights`: the caller
+  // vouches that the weights are unchanged since the last call (e.g. CoupledScene between two
+  // voidage updates), so their cell index is kept; by default it is made again.
   void apply(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
              const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density,
-             ParticleCouplingParts* parts = nullptr, int threads = 1) const {
+             ParticleCouplingParts* parts = nullptr, int threads = 1, bool same_weights = false) const {
     check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density);
     const Index n = weights.particle_count();
     if (parts) parts->resize(n);
@@ -154,7 +159,8 @@ class InterphaseForces {
       }
     }
     if (failure) std::rethrow_exception(failure);
-    scatter_reaction(weights, inv_cell_volume, cell_force_density);
+    if (!same_weights || !scatter_.indexes(weights, gas.cell_count())) scatter_.index(weights, gas.cell_count());
+    scatter_.scatter(drag_.data(), inv_cell_volume, cell_force_density.data(), parallel ? threads : 1);
   }
 
   // The same forces with the drag coefficients K_p = 3 pi mu d eps_p F(eps_p, Re_p) of the last
@@ -162,6 +168,8 @@ class InterphaseForces {
   // eps_p and rho_p are not evaluated. Between two voidage updates eps_p does not change, so
   // holding K_p for k steps lags only its Re dependence by at most k - 1 steps (what it costs:
   // docs/performance.md, session 5). Without coefficients held for n particles it is apply().
+  // The weights must be those of the last apply() (as the coefficients are), or changed since
+  // with weights_changed() called: their cell index is then made again.
   void apply_held(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
                   const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density, int threads = 1) const {
     const Index n = weights.particle_count();
@@ -194,8 +202,13 @@ class InterphaseForces {
       particle_force.col(p) += f_drag + f_pressure;
       drag_.col(p) = f_drag;
     }
-    scatter_reaction(weights, 1.0 / gas.cell_volume, cell_force_density);
+    if (!scatter_.indexes(weights, gas.cell_count())) scatter_.index(weights, gas.cell_count());
+    scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), parallel ? threads : 1);
   }
+
+  // The weights were changed in place since the last apply() (CoupledScene::update_voidage):
+  // apply(same_weights) and apply_held() index them again.
+  void weights_changed() const { scatter_.forget(); }
 
   // K_p of the last apply() [kg s^-1], for checkpoints; set_held_coefficients restores them.
   const ArrayX& held_coefficients() const { return coefficient_; }
@@ -214,23 +227,27 @@ class InterphaseForces {
     check_count("radius size", radius.size(), n);
     check_count("particle_force columns", particle_force.cols(), n);
     check_count("cell_force_density columns", cell_force_density.cols(), cells);
+    // The range of the cell indices first (a reduction without exits, which vectorises: this runs
+    // every step), then the first offender for the message.
+    Index lo = 0, hi = 0;
+    const Index* cell = weights.cells.data();
+    const std::size_t count = weights.cells.size();
+    if (count > 0) lo = hi = cell[0];
+    for (std::size_t k = 0; k < count; ++k) {
+      lo = std::min(lo, cell[k]);
+      hi = std::max(hi, cell[k]);
+    }
+    if (lo >= 0 && hi < cells) return;
     for (const Index c : weights.cells)
       if (c < 0 || c >= cells) throw InvalidParameter("transfer weight cell", static_cast<double>(c), "[0, cell count)");
   }
   static void check_count(const char* name, Index got, Index want) {
     if (got != want) throw InvalidParameter(name, static_cast<double>(got), "exactly " + std::to_string(want));
   }
-  // The reaction, scattered to the cells in particle order (the same sums for any thread count).
-  void scatter_reaction(const voidage::TransferWeights& weights, real inv_cell_volume, Matrix3X& cell_force_density) const {
-    const Index n = weights.particle_count();
-    for (Index p = 0; p < n; ++p)
-      for (Index k = weights.begin(p); k < weights.end(p); ++k)
-        cell_force_density.col(weights.cell(k)) -= (weights.weight(k) * inv_cell_volume) * drag_.col(p);
-  }
-
   DragLaw law_{};
   mutable Matrix3X drag_;        // f_drag per particle between the parallel pass and the scatter (scratch)
   mutable ArrayX coefficient_;   // K_p of the last apply(), for apply_held()
+  mutable ReactionScatter scatter_;  // the weights of the last apply(), indexed by cell
 };
 
 }  // namespace fluidbed::coupling

@@ -128,7 +128,8 @@ class CoupledScene {
     cell_force_.setZero();
     auto& p = dem_.particles();
     if (new_weights || dem_.step_count() % params_.drag_every == 0)
-      forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks());
+      forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks(),
+                    !new_weights);
     else
       forces_.apply_held(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, dem_.force_chunks());
     gas_.external_force_density() = cell_force_;
@@ -166,6 +167,7 @@ class CoupledScene {
     report_ = voidage::voidage_field(gas_.grid(), weights_, volume_, eps_, params_.voidage);
     gas_.set_voidage(eps_);
     rebuilds_at_weights_ = dem_.list_rebuilds();
+    forces_.weights_changed();
   }
 
   // Everything the next step reads, for a bit-identical restart (scene/scene_checkpoint.hpp,
@@ -203,6 +205,7 @@ class CoupledScene {
     require_in_range("checkpoint coupled.substeps", substeps_, 0, 1000);
     rebuilds_at_weights_ = static_cast<Index>(in.template read_value<long long>("coupled.rebuilds_at_weights"));
     in.read("coupled.weights.offsets", weights_.offsets);
+    forces_.weights_changed();
     in.read("coupled.weights.cells", weights_.cells);
     in.read("coupled.weights.weights", weights_.weights);
     const Index cells = gas_.grid().cell_count();

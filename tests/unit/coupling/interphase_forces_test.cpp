@@ -230,3 +230,64 @@ TEST_CASE("interphase forces: held drag coefficients", "[coupling]") {
   fresh.apply(s.weights, s.gas(), old_velocity, s.radius, force4, cells4, nullptr, 1);
   CHECK(force3 == force4);
 }
+
+// The reaction scattered cell by cell (coupling/reaction_scatter.hpp) performs, per cell, the
+// particle-major loop's operations in the same order: equal bits, on 1 and 2 threads.
+TEST_CASE("interphase forces: the cell-major reaction scatter gives the particle-major bits", "[coupling]") {
+  const Index n = 5000, cells = 150;
+  std::mt19937_64 rng(31);
+  std::uniform_int_distribution<Index> cell(0, cells - 1), count(1, 3);
+  std::uniform_real_distribution<double> u01(0, 1), sym(-1, 1);
+  voidage::TransferWeights w;
+  w.clear(n);
+  for (Index p = 0; p < n; ++p) {
+    for (Index k = count(rng); k > 0; --k) w.push(cell(rng), u01(rng));
+    w.close_particle();
+  }
+  Matrix3X drag(3, n), start(3, cells);
+  for (Index p = 0; p < n; ++p) drag.col(p) = Vec3(sym(rng), sym(rng), sym(rng)) * 1e-6;
+  for (Index c = 0; c < cells; ++c) start.col(c) = Vec3(sym(rng), sym(rng), sym(rng));
+  const real inv_volume = 1.0 / 1.35e-10;
+  Matrix3X reference = start;
+  for (Index p = 0; p < n; ++p)
+    for (Index k = w.begin(p); k < w.end(p); ++k) {
+      const real share = w.weight(k) * inv_volume;
+      for (int a = 0; a < 3; ++a) reference(a, w.cell(k)) -= share * drag(a, p);
+    }
+  ReactionScatter scatter;
+  scatter.index(w, cells);
+  REQUIRE(scatter.indexes(w, cells));
+  for (int threads : {1, 2}) {
+    Matrix3X out = start;
+    scatter.scatter(drag.data(), inv_volume, out.data(), threads);
+    INFO("threads " << threads);
+    CHECK(out == reference);
+  }
+  scatter.forget();
+  CHECK_FALSE(scatter.indexes(w, cells));
+}
+
+// Weights changed in place (same object, same sizes) and announced with weights_changed(): the
+// held path indexes them again, so its reaction is that of a kernel that never saw the old ones.
+TEST_CASE("interphase forces: held coefficients with weights changed in place", "[coupling]") {
+  const Index n = 400;
+  Scene s = random_scene(41, n);
+  const InterphaseForces<drag::Beetstra> kernel;
+  const Index cells = s.grid.cell_count();
+  Matrix3X force = Matrix3X::Zero(3, n), cell_force = Matrix3X::Zero(3, cells);
+  kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, cell_force);
+  // The same particles moved by one cell along the periodic x axis: other cells, same sizes.
+  for (Index& c : s.weights.cells) {  // linear index i + nx (j + ny k): shift i by one, periodically
+    const Index nx = s.grid.cells[0], i = c % nx;
+    c += (i + 1) % nx - i;
+  }
+  kernel.weights_changed();
+  Matrix3X held = Matrix3X::Zero(3, n), held_cells = Matrix3X::Zero(3, cells);
+  kernel.apply_held(s.weights, s.gas(), s.velocity, s.radius, held, held_cells);
+  const InterphaseForces<drag::Beetstra> other;
+  other.set_held_coefficients(kernel.held_coefficients());
+  Matrix3X expected = Matrix3X::Zero(3, n), expected_cells = Matrix3X::Zero(3, cells);
+  other.apply_held(s.weights, s.gas(), s.velocity, s.radius, expected, expected_cells);
+  CHECK(held == expected);
+  CHECK(held_cells == expected_cells);
+}
