@@ -238,3 +238,22 @@ TEST_CASE("corrupted checkpoints are refused or run, never read out of bounds", 
   scene::save_checkpoint(*scene_c, coupled_path);
   corrupt_and_load(coupled_path, [&] { return coupled.make(coupled.initial); }, 150, 6);
 }
+
+TEST_CASE("CoupledScene remakes the voidage weights after a particle reorder, not after every list rebuild",
+          "[physics][coupling]") {
+  // The weights are indexed by particle: a list rebuild that keeps the order leaves them valid
+  // (they are held for voidage_every steps anyway), a reorder makes them stale. voidage_every is
+  // beyond the run, so the updates are the constructor's and one per reorder (the first list
+  // build sorts). A rebuild that remade them would add one per rebuild.
+  CoupledSetup setup;
+  setup.voidage_every = 1000;  // the largest allowed: the 999 steps below see none scheduled after step 0
+  setup.skin = 1e-7;     // the lattice, falling from rest, rebuilds every hundred steps or so
+  setup.sort_every = 3;  // and every third rebuild reorders
+  auto scene = setup.make(setup.initial);
+  for (int s = 0; s < 999; ++s) scene->step();
+  const Index rebuilds = scene->dem().list_rebuilds(), reorders = scene->dem().particle_reorders();
+  INFO(rebuilds << " rebuilds, " << reorders << " reorders");
+  REQUIRE(reorders >= 2);
+  REQUIRE(rebuilds >= reorders + 3);  // rebuilds that kept the order happened
+  CHECK(scene->voidage_updates() == 1 + reorders);
+}

@@ -60,7 +60,8 @@ class CoupledScene {
     typename Dem::Params dem{};
     typename Gas::Params gas{};
     real viscosity = 1.8e-5;             // gas viscosity used by the drag law [Pa s]
-    int voidage_every = 1;               // rebuild weights and eps every k steps
+    int voidage_every = 1;               // rebuild weights and eps every k steps (and when the DEM
+                                         // reorders the particles, which makes them stale)
     int drag_every = 1;                  // evaluate the drag law every k steps and on voidage updates;
                                          // between, the drag coefficients K_p are held (the slip is new)
     int gas_substeps = 0;                // gas sub-steps per particle step (0: the fewest within
@@ -107,7 +108,7 @@ class CoupledScene {
     clock.lap(dem_.list_rebuilds() != rebuilds_before ? &CoupledStepTimes::begin_rebuild : &CoupledStepTimes::begin);
     const bool new_weights = dem_.step_count() % params_.voidage_every == 0 ||
                              weights_.particle_count() != dem_.particles().size() ||
-                             dem_.list_rebuilds() != rebuilds_at_weights_;
+                             dem_.particle_reorders() != reorders_at_weights_;
     if (new_weights) update_voidage();
     clock.lap(&CoupledStepTimes::voidage);
     gas_.external_force_density().setZero();
@@ -166,22 +167,25 @@ class CoupledScene {
     for (Index i = 0; i < p.size(); ++i) volume_(i) = sphere_volume(p.radius(i));
     report_ = voidage::voidage_field(gas_.grid(), weights_, volume_, eps_, params_.voidage);
     gas_.set_voidage(eps_);
-    rebuilds_at_weights_ = dem_.list_rebuilds();
+    reorders_at_weights_ = dem_.particle_reorders();
     forces_.weights_changed();
+    ++voidage_updates_;
   }
+  // update_voidage() calls since construction (a diagnostic; not in checkpoints).
+  Index voidage_updates() const { return voidage_updates_; }
 
   // Everything the next step reads, for a bit-identical restart (scene/scene_checkpoint.hpp,
   // tests/physics/restart_test.cpp): the DEM engine's and the gas solver's states, the gas
   // sub-step count fixed at the first step, the transfer weights and voidage of the last
-  // update (held between updates when voidage_every > 1) with the rebuild they belong to, and
-  // the drag coefficients (held between drag-law evaluations when drag_every > 1).
+  // update (held between updates when voidage_every > 1) with the particle order they belong
+  // to, and the drag coefficients (held between drag-law evaluations when drag_every > 1).
   // Call between steps; load into a scene built with the same recipe, grid, boundaries and Params.
   template <class Writer>
   void save_state(Writer& out) const {
     dem_.save_state(out);
     gas_.save_state(out);
     out.write_value("coupled.substeps", substeps_);
-    out.write_value("coupled.rebuilds_at_weights", static_cast<long long>(rebuilds_at_weights_));
+    out.write_value("coupled.reorders_at_weights", static_cast<long long>(reorders_at_weights_));
     out.write("coupled.weights.offsets", weights_.offsets);
     out.write("coupled.weights.cells", weights_.cells);
     out.write("coupled.weights.weights", weights_.weights);
@@ -203,7 +207,7 @@ class CoupledScene {
     gas_.load_state(in);
     substeps_ = in.template read_value<int>("coupled.substeps");
     require_in_range("checkpoint coupled.substeps", substeps_, 0, 1000);
-    rebuilds_at_weights_ = static_cast<Index>(in.template read_value<long long>("coupled.rebuilds_at_weights"));
+    reorders_at_weights_ = static_cast<Index>(in.template read_value<long long>("coupled.reorders_at_weights"));
     in.read("coupled.weights.offsets", weights_.offsets);
     forces_.weights_changed();
     in.read("coupled.weights.cells", weights_.cells);
@@ -316,7 +320,8 @@ class CoupledScene {
   ArrayX volume_, eps_, density_;
   Matrix3X velocity_, cell_force_, floored_gradient_;
   CoupledStepTimes* timer_ = nullptr;
-  Index rebuilds_at_weights_ = -1;
+  Index reorders_at_weights_ = -1;  // the DEM's particle reorders when the weights were built
+  Index voidage_updates_ = 0;
   int substeps_ = 0;
 };
 

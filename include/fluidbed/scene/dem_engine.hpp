@@ -262,6 +262,9 @@ class DemEngine {
   Index pair_contact_count() const { return pair_contacts_; }
   Index wall_contact_count() const { return wall_contacts_; }
   Index list_rebuilds() const { return rebuilds_; }
+  // List rebuilds that reordered the particles (Params::sort_every_rebuilds): per-particle data
+  // kept outside the engine (e.g. CoupledScene's transfer weights) is stale only after these.
+  Index particle_reorders() const { return reorders_; }
   // Chunks (OpenMP threads) of the force loops, and of the last rebuild's partition.
   int threads() const { return threads_; }
   int force_chunks() const { return partition_.chunks(); }
@@ -316,9 +319,9 @@ class DemEngine {
     out.write_value("dem.particles", static_cast<long long>(store_.size()));
     out.write_value("dem.dt", params_.dt);
     out.write_value("dem.skin", params_.skin);
-    const long long counters[4] = {step_, static_cast<long long>(rebuilds_), static_cast<long long>(pair_contacts_),
-                                   static_cast<long long>(wall_contacts_)};
-    out.write("dem.counters", counters, 4);
+    const long long counters[5] = {step_, static_cast<long long>(rebuilds_), static_cast<long long>(pair_contacts_),
+                                   static_cast<long long>(wall_contacts_), static_cast<long long>(reorders_)};
+    out.write("dem.counters", counters, 5);
     const int flags[2] = {force_rebuild_ ? 1 : 0, initial_forces_done_ ? 1 : 0};
     out.write("dem.flags", flags, 2);
     auto write_block = [&](const std::string& name, const auto& block) {
@@ -345,8 +348,8 @@ class DemEngine {
     require_in_range("checkpoint dem.particles", double(n), 0.0, 2147483646.0);
     in.template read_value<real>("dem.dt");
     in.template read_value<real>("dem.skin");
-    long long counters[4];
-    in.read("dem.counters", counters, 4);
+    long long counters[5];
+    in.read("dem.counters", counters, 5);
     int flags[2];
     in.read("dem.flags", flags, 2);
     particles::ParticleStore p;
@@ -366,14 +369,15 @@ class DemEngine {
       const real own = std::string(name) == "dem.dt" ? params_.dt : params_.skin;
       if (value != own) throw InvalidParameter(std::string("checkpoint ") + name, value, "this engine's " + std::to_string(own));
     }
-    long long counters[4];
-    in.read("dem.counters", counters, 4);
+    long long counters[5];
+    in.read("dem.counters", counters, 5);
     int flags[2];
     in.read("dem.flags", flags, 2);
     step_ = counters[0];
     rebuilds_ = static_cast<Index>(counters[1]);
     pair_contacts_ = static_cast<Index>(counters[2]);
     wall_contacts_ = static_cast<Index>(counters[3]);
+    reorders_ = static_cast<Index>(counters[4]);
     force_rebuild_ = flags[0] != 0;
     initial_forces_done_ = flags[1] != 0;
     auto read_block = [&](const std::string& name, auto& block) {
@@ -513,6 +517,7 @@ class DemEngine {
     std::vector<Index> order;  // new index -> index before this rebuild (empty: not reordered)
     if (params_.sort_every_rebuilds > 0 && rebuilds_ % params_.sort_every_rebuilds == 0) {
       order = broad_phase_.cell_order(store_.position, store_.radius, domain_);
+      ++reorders_;
       store_.permute(order);
       motion_.permute(order, 3);
       if constexpr (!rates_from_forces) {
@@ -864,7 +869,7 @@ class DemEngine {
   HistorySnapshot<(history_size > 0 ? history_size : 1), HistoryReal> pair_snapshot_, wall_snapshot_;
   Matrix3X acceleration_, angular_acceleration_;
   long long step_ = 0;
-  Index rebuilds_ = 0;
+  Index rebuilds_ = 0, reorders_ = 0;
   Index pair_contacts_ = 0, wall_contacts_ = 0;
   bool force_rebuild_ = false;
   int threads_ = 1;
