@@ -7,6 +7,16 @@
 #include <stdexcept>
 #include <string>
 
+// For the functions that only build an error's message and throw: kept out of line and cold so
+// that the checks calling them stay small enough to inline into hot loops.
+#ifndef FLUIDBED_COLD_THROW
+#if defined(__GNUC__) || defined(__clang__)
+#define FLUIDBED_COLD_THROW [[noreturn]] __attribute__((noinline, cold))
+#else
+#define FLUIDBED_COLD_THROW [[noreturn]]
+#endif
+#endif
+
 namespace fluidbed {
 
 // A parameter outside its allowed range. Thrown at set-up, never clamped.

@@ -177,7 +177,10 @@ class InterphaseForces {
       apply(weights, gas, particle_velocity, radius, particle_force, cell_force_density, nullptr, threads);
       return;
     }
-    check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density);
+    // Weights the reaction index was made from were checked then, and are unchanged (whoever
+    // changes them calls weights_changed()): their cells are not scanned again every step.
+    const bool indexed = scatter_.indexes(weights, gas.cell_count());
+    check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density, !indexed);
     const Matrix3X& u_c = *gas.velocity;
     const Matrix3X& grad_p_c = *gas.pressure_gradient;
     drag_.resize(3, n);
@@ -202,7 +205,7 @@ class InterphaseForces {
       particle_force.col(p) += f_drag + f_pressure;
       drag_.col(p) = f_drag;
     }
-    if (!scatter_.indexes(weights, gas.cell_count())) scatter_.index(weights, gas.cell_count());
+    if (!indexed) scatter_.index(weights, gas.cell_count());
     scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), parallel ? threads : 1);
   }
 
@@ -219,7 +222,8 @@ class InterphaseForces {
 
  private:
   static void check_inputs(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
-                           const ArrayX& radius, const Matrix3X& particle_force, const Matrix3X& cell_force_density) {
+                           const ArrayX& radius, const Matrix3X& particle_force, const Matrix3X& cell_force_density,
+                           bool check_cells = true) {
     gas.validate();
     const Index n = weights.particle_count();
     const Index cells = gas.cell_count();
@@ -227,6 +231,7 @@ class InterphaseForces {
     check_count("radius size", radius.size(), n);
     check_count("particle_force columns", particle_force.cols(), n);
     check_count("cell_force_density columns", cell_force_density.cols(), cells);
+    if (!check_cells) return;
     // The range of the cell indices first (a reduction without exits, which vectorises: this runs
     // every step), then the first offender for the message.
     Index lo = 0, hi = 0;

@@ -171,10 +171,15 @@ struct ExactOverlap {
       c0[a][1 - near] = 0.0;
       ct[a][1 - near] = cuts ? 1.0 : 0.0;
     }
+    // Only the wedges with a non-zero coefficient: slot "t" of an axis the sphere does not cut
+    // has none (ct = 0), so a sphere across one face needs 2 wedges, across an edge 4, not 8.
+    // The terms left out were exact zeros, so the sums below are the same bits.
+    int slots[3];
+    for (int a = 0; a < 3; ++a) slots[a] = count[a] == 2 && cut[a] < 1.0 ? 2 : 1;
     real wedge[2][2][2];
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < slots[0]; ++i)
+      for (int j = 0; j < slots[1]; ++j)
+        for (int k = 0; k < slots[2]; ++k)
           wedge[i][j][k] = detail::unit_octant_wedge(i ? cut[0] : 0.0, j ? cut[1] : 0.0, k ? cut[2] : 0.0);
     Index cells[8];
     real volume[8];
@@ -186,9 +191,9 @@ struct ExactOverlap {
           if (!keep[0][i] || !keep[1][j] || !keep[2][k]) continue;
           const real cx[2] = {c0[0][i], ct[0][i]}, cy[2] = {c0[1][j], ct[1][j]}, cz[2] = {c0[2][k], ct[2][k]};
           real v = 0.0;
-          for (int si = 0; si < 2; ++si)
-            for (int sj = 0; sj < 2; ++sj)
-              for (int sk = 0; sk < 2; ++sk) v += cx[si] * cy[sj] * cz[sk] * wedge[si][sj][sk];
+          for (int si = 0; si < slots[0]; ++si)
+            for (int sj = 0; sj < slots[1]; ++sj)
+              for (int sk = 0; sk < slots[2]; ++sk) v += cx[si] * cy[sj] * cz[sk] * wedge[si][sj][sk];
           if (v > 1e-15 * (4.0 / 3.0) * pi) {
             cells[kept] = g.linear(index[0][i], index[1][j], index[2][k]);
             volume[kept] = v;

@@ -33,6 +33,23 @@ namespace detail {
 // this only guards against the last-bit rounding of the quotient.
 inline real unit_clamp(real x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
 
+// W(a, b, 0), a, b > 0, a^2 + b^2 < 1: the general formula below at c = 0, where r_c = 1,
+// h_ac = r_a, h_bc = r_b, th_c's asin(c/r_c) and two of the three acos terms are constants:
+//   Omega = acos(a b/(r_a r_b)) - a th_a - b th_b,  Q_a = r_a^2 th_a/2 - b h_ab/2 (Q_b alike),
+// 2 asin and 1 acos instead of 6 and 3 (tested against the general formula).
+inline real two_cut_wedge(real a, real b) {
+  const real ra = std::sqrt(1.0 - a * a), rb = std::sqrt(1.0 - b * b);
+  const real hab = std::sqrt(std::max(0.0, 1.0 - a * a - b * b));
+  const real tha = 0.5 * pi - std::asin(unit_clamp(b / ra));
+  const real thb = 0.5 * pi - std::asin(unit_clamp(a / rb));
+  const real omega = std::acos(unit_clamp(a * b / (ra * rb))) - a * tha - b * thb;
+  const real qa = 0.5 * (ra * ra * tha - b * hab);
+  const real qb = 0.5 * (rb * rb * thb - a * hab);
+  return (omega - a * qa - b * qb) / 3.0;
+}
+
+inline real general_octant_wedge(real a, real b, real c);
+
 // W(a, b, c) for the unit ball, a, b, c >= 0 (symmetric in its arguments).
 inline real unit_octant_wedge(real a, real b, real c) {
   const real a2 = a * a, b2 = b * b, c2 = c * c;
@@ -44,6 +61,16 @@ inline real unit_octant_wedge(real a, real b, real c) {
     const real t = a + b + c;
     return pi * (1.0 - t) * (1.0 - t) * (2.0 + t) / 12.0;
   }
+  if (zeros == 1) {  // two cuts (a sphere across an edge of a 2-D grid): the formula at c = 0
+    const real p = a == 0.0 ? b : a, q = c == 0.0 ? b : c;  // the two non-zero cuts
+    return two_cut_wedge(p, q);
+  }
+  return general_octant_wedge(a, b, c);
+}
+
+// W(a, b, c) by the general formula (any a, b, c >= 0 with a^2 + b^2 + c^2 < 1).
+inline real general_octant_wedge(real a, real b, real c) {
+  const real a2 = a * a, b2 = b * b, c2 = c * c;
   const real ra = std::sqrt(1.0 - a2), rb = std::sqrt(1.0 - b2), rc = std::sqrt(1.0 - c2);
   const real hab = std::sqrt(std::max(0.0, 1.0 - a2 - b2));
   const real hac = std::sqrt(std::max(0.0, 1.0 - a2 - c2));

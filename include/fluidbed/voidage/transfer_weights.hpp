@@ -85,15 +85,27 @@ inline Index axis_index(const fluid::Grid& g, int a, real x) {
   return static_cast<Index>(s < -limit ? -limit : (s > limit ? limit : s));
 }
 
+// The throws of check_sphere_on_axis and axis_span, out of line: with their messages built
+// inline the per-particle checks were not inlined into the schemes' loops (a quarter of
+// ExactOverlap's build time; docs/coupling.md).
+FLUIDBED_COLD_THROW inline void throw_sphere_off_axis(int a, real x, Index p) {
+  if (!std::isfinite(x))
+    throw RunAborted(-1, "particle " + std::to_string(p), axis_name(a), x, "non-finite position in a voidage scheme");
+  throw RunAborted(-1, "particle " + std::to_string(p), axis_name(a), x,
+                   "sphere lies wholly outside the bounded grid along this axis");
+}
+FLUIDBED_COLD_THROW inline void throw_sphere_wider_than_period(int a, real R, Index p) {
+  throw InvalidParameter("particle " + std::to_string(p) + " diameter", 2.0 * R,
+                         "at most the periodic length of the grid along " + std::string(axis_name(a)));
+}
+
 // Rejects a non-finite centre, a sphere wholly outside a bounded axis and a sphere wider than
 // a periodic axis. A particle leaving the domain is a run going wrong: RunAborted with step -1
 // (the scheme does not know the step; the scene may rethrow with it).
 inline void check_sphere_on_axis(const fluid::Grid& g, int a, real x, real R, Index p) {
-  if (!std::isfinite(x))
-    throw RunAborted(-1, "particle " + std::to_string(p), axis_name(a), x, "non-finite position in a voidage scheme");
-  if (!g.periodic[a] && !(x + R > g.origin[a] && x - R < g.origin[a] + g.spacing[a] * real(g.cells[a])))
-    throw RunAborted(-1, "particle " + std::to_string(p), axis_name(a), x,
-                     "sphere lies wholly outside the bounded grid along this axis");
+  if (!std::isfinite(x) ||
+      (!g.periodic[a] && !(x + R > g.origin[a] && x - R < g.origin[a] + g.spacing[a] * real(g.cells[a]))))
+    throw_sphere_off_axis(a, x, p);
 }
 
 inline AxisSpan axis_span(const fluid::Grid& g, int a, real x, real R, bool cut_single_cell_axes, Index p) {
@@ -105,9 +117,7 @@ inline AxisSpan axis_span(const fluid::Grid& g, int a, real x, real R, bool cut_
   s.first = axis_index(g, a, x - R);
   s.last = axis_index(g, a, x + R);
   if (g.periodic[a]) {
-    if (s.last - s.first + 1 > n)
-      throw InvalidParameter("particle " + std::to_string(p) + " diameter", 2.0 * R,
-                             "at most the periodic length of the grid along " + std::string(axis_name(a)));
+    if (s.last - s.first + 1 > n) throw_sphere_wider_than_period(a, R, p);
     s.keep_first = s.first;
     s.keep_last = s.last;
   } else {

@@ -193,3 +193,29 @@ TEST_CASE("partition of unity over a block of cells", "[voidage]") {
     }
   }
 }
+
+TEST_CASE("the two-cut wedge equals the general formula at c = 0, in every argument order", "[voidage]") {
+  using fluidbed::voidage::detail::general_octant_wedge;
+  using fluidbed::voidage::detail::two_cut_wedge;
+  using fluidbed::voidage::detail::unit_octant_wedge;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int evaluated = 0;
+  for (int s = 0; s < 2000; ++s) {
+    // Cuts down to 1e-6 and up to the ball's edge (a^2 + b^2 -> 1), where the quotients of
+    // the asin/acos arguments are most sensitive.
+    const double a = s % 4 == 0 ? 1e-6 * u(rng) : u(rng), b = s % 5 == 0 ? 1e-6 * u(rng) : u(rng);
+    if (!(a > 0.0 && b > 0.0 && a * a + b * b < 1.0)) continue;
+    ++evaluated;
+    const double general = general_octant_wedge(a, b, 0.0);
+    // Both are sums of O(1) terms (at most pi) cancelling down to W <= pi/6: a few ulps of pi.
+    CHECK(two_cut_wedge(a, b) == Approx(general).margin(1e-14));
+    CHECK(unit_octant_wedge(a, b, 0.0) == two_cut_wedge(a, b));
+    CHECK(unit_octant_wedge(a, 0.0, b) == two_cut_wedge(a, b));
+    CHECK(unit_octant_wedge(0.0, a, b) == two_cut_wedge(a, b));
+    CHECK(two_cut_wedge(b, a) == Approx(two_cut_wedge(a, b)).margin(1e-14));  // W is symmetric
+  }
+  CHECK(evaluated > 1000);
+  // The edge through the centre: a quarter of the ball's octant pair, W(0+, 0+) -> pi/6.
+  CHECK(two_cut_wedge(1e-12, 1e-12) == Approx(M_PI / 6).epsilon(1e-10));
+}
