@@ -48,16 +48,42 @@ struct ChunkPartition {
       while (i < n && offsets[static_cast<std::size_t>(i)] + i < target) ++i;
       begin[static_cast<std::size_t>(t)] = i;
     }
-    // Rows that write below or above their chunk (a particle's row also writes itself).
-    auto writes_below = [&](Index row, Index bound) {
-      for (Index k = offsets[static_cast<std::size_t>(row)]; k < offsets[static_cast<std::size_t>(row + 1)]; ++k)
-        if (neighbors[static_cast<std::size_t>(k)] < bound) return true;
-      return false;
+    // Rows that write below or above their chunk (a particle's row also writes itself), found
+    // on the flat neighbour array in blocks whose test vectorises: a settled, sorted bed has
+    // almost no such rows, so every row of a chunk is tested (1 ms at 107,800 particles as a
+    // row-by-row search; docs/performance.md, "Session 9").
+    const std::int32_t* nb = neighbors.data();
+    auto row_of = [&](Index k) {  // the row holding candidate k
+      return static_cast<Index>(std::upper_bound(offsets.begin(), offsets.begin() + n + 1, k) - offsets.begin()) - 1;
     };
-    auto writes_above = [&](Index row, Index bound) {
-      for (Index k = offsets[static_cast<std::size_t>(row)]; k < offsets[static_cast<std::size_t>(row + 1)]; ++k)
-        if (neighbors[static_cast<std::size_t>(k)] >= bound) return true;
-      return false;
+    constexpr Index stride = 256;
+    // The last row in [r0, r1) with a candidate below `bound`, or -1.
+    auto last_row_below = [&](Index r0, Index r1, Index bound) {
+      const Index k0 = offsets[static_cast<std::size_t>(r0)];
+      for (Index k = offsets[static_cast<std::size_t>(r1)]; k > k0;) {
+        const Index lo = std::max(k0, k - stride);
+        int any = 0;
+        for (Index q = lo; q < k; ++q) any |= nb[q] < bound;
+        if (any)
+          for (Index q = k - 1; q >= lo; --q)
+            if (nb[q] < bound) return row_of(q);
+        k = lo;
+      }
+      return Index(-1);
+    };
+    // The first row in [r0, r1) with a candidate at or above `bound`, or r1.
+    auto first_row_above = [&](Index r0, Index r1, Index bound) {
+      const Index k1 = offsets[static_cast<std::size_t>(r1)];
+      for (Index k = offsets[static_cast<std::size_t>(r0)]; k < k1;) {
+        const Index hi = std::min(k1, k + stride);
+        int any = 0;
+        for (Index q = k; q < hi; ++q) any |= nb[q] >= bound;
+        if (any)
+          for (Index q = k; q < hi; ++q)
+            if (nb[q] >= bound) return row_of(q);
+        k = hi;
+      }
+      return r1;
     };
     inner_begin.assign(static_cast<std::size_t>(team), 0);
     inner_end.assign(static_cast<std::size_t>(team), n);
@@ -65,17 +91,10 @@ struct ChunkPartition {
       const Index b0 = begin[static_cast<std::size_t>(t)], b1 = begin[static_cast<std::size_t>(t + 1)];
       // The interior starts after the chunk's last row that writes below it ...
       Index a = b0;
-      if (t > 0)
-        for (Index r = b0; r < b1; ++r)
-          if (writes_below(r, b0)) a = r + 1;
+      if (t > 0 && b1 > b0) a = std::max(b0, last_row_below(b0, b1, b0) + 1);
       // ... and ends at its first row after that which writes above it.
       Index z = b1;
-      if (t + 1 < team)
-        for (Index r = a; r < b1; ++r)
-          if (writes_above(r, b1)) {
-            z = r;
-            break;
-          }
+      if (t + 1 < team && b1 > a) z = first_row_above(a, b1, b1);
       inner_begin[static_cast<std::size_t>(t)] = a;
       inner_end[static_cast<std::size_t>(t)] = std::max(a, z);
     }

@@ -96,11 +96,13 @@ class HistorySnapshot {
     }
     for (std::size_t r = 1; r < row_start_.size(); ++r) row_start_[r] += row_start_[r - 1];
     // One spare entry per thread past the rows takes the inactive entries' stores: the fill
-    // below has no branch on the (unpredictable) activity of each entry.
+    // below has no branch on the (unpredictable) activity of each entry. The spares are
+    // `spare_stride` entries apart: adjacent ones shared a cache line, which the threads then
+    // wrote in turn for every other entry (docs/performance.md, "Session 9").
     const Index total = row_start_.back();
     const int team = std::max(1, threads);
-    partner_.resize(static_cast<std::size_t>(total + team));
-    values_.resize(static_cast<std::size_t>(total + team) * HistorySize);
+    partner_.resize(static_cast<std::size_t>(total + team * spare_stride));
+    values_.resize(static_cast<std::size_t>(total + team * spare_stride) * HistorySize);
     Index* partner = partner_.data();
     Value* values = values_.data();
     const std::int32_t* nb = neighbors.data();
@@ -110,7 +112,7 @@ class HistorySnapshot {
     {
       Index spare = total;
 #ifdef _OPENMP
-      spare += omp_get_thread_num();
+      spare += spare_stride * omp_get_thread_num();
 #pragma omp for schedule(static)
 #endif
       for (Index i = 0; i < n; ++i) {
@@ -142,6 +144,7 @@ class HistorySnapshot {
       if (partner_[static_cast<std::size_t>(s)] == partner) return values_.data() + s * HistorySize;
     return nullptr;
   }
+  static constexpr Index spare_stride = 16;  // entries: >= 128 B of partners, of values
   std::vector<Index> row_start_;
   std::vector<Index> partner_;
   std::vector<Value> values_;

@@ -41,6 +41,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -225,6 +226,32 @@ class DemEngine {
 
   // Aborts with step, particle id and quantity on NaN/Inf, runaway speed or a particle outside the box.
   void check_state() const {
+    // A pass without exits or strings first (it runs at every rebuild: building the message's
+    // string per particle was 2.6 ms of a 107,800-particle rebuild), then the first offender.
+    const Index n = store_.size();
+    const real* x = store_.position.data();
+    const real* v = store_.velocity.data();
+    const real* r = store_.radius.data();
+    real lower[3], upper[3];
+    for (int a = 0; a < 3; ++a) {
+      const bool bounded = !domain_.periodic[static_cast<std::size_t>(a)];
+      lower[a] = bounded ? domain_.lower[a] : -std::numeric_limits<real>::infinity();
+      upper[a] = bounded ? domain_.upper[a] : std::numeric_limits<real>::infinity();
+    }
+    const real max_speed2 = params_.max_speed * params_.max_speed;
+    int bad = 0;
+    for (Index i = 0; i < n; ++i) {
+      const real v2 = v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2];
+      bool ok = v2 <= max_speed2;  // false for a NaN too
+      for (int a = 0; a < 3; ++a) ok = ok && x[3 * i + a] >= lower[a] - r[i] && x[3 * i + a] <= upper[a] + r[i];
+      bad |= !ok;  // a NaN position fails both comparisons; an infinite one the bound on a bounded axis
+      for (int a = 0; a < 3; ++a) bad |= !std::isfinite(x[3 * i + a]);
+    }
+    if (bad) report_bad_state();
+  }
+
+  // The first particle that check_state's pass flagged, thrown with its id and quantity.
+  FLUIDBED_COLD_THROW void report_bad_state() const {
     const Index n = store_.size();
     for (Index i = 0; i < n; ++i) {
       const Index id = store_.id[static_cast<std::size_t>(i)];
@@ -242,10 +269,11 @@ class DemEngine {
                                  std::to_string(domain_.upper[a]) + "] m");
         }
       }
-      const real speed = store_.velocity.col(i).norm();
-      if (speed > params_.max_speed)
-        throw RunAborted(step_, who, "speed [m/s]", speed, "above max_speed " + std::to_string(params_.max_speed));
+      const real speed2 = store_.velocity.col(i).squaredNorm();  // check_state's criterion
+      if (!(speed2 <= params_.max_speed * params_.max_speed))
+        throw RunAborted(step_, who, "speed [m/s]", std::sqrt(speed2), "above max_speed " + std::to_string(params_.max_speed));
     }
+    throw RunAborted(step_, "particles", "state check", 0.0, "flagged but no offender found (internal error)");
   }
 
   // Diagnostics.
@@ -579,15 +607,31 @@ class DemEngine {
     const Index n = store_.size();
     wall_particle_.clear();
     wall_index_.clear();
-    for (Index i = 0; i < n; ++i) {
-      for (std::size_t w = 0; w < walls_.size(); ++w) {
-        const real distance = (store_.position.col(i) - walls_[w].point).dot(walls_[w].normal);
-        if (distance < store_.radius(i) + params_.skin) {
-          wall_particle_.push_back(static_cast<std::int32_t>(i));
-          wall_index_.push_back(static_cast<std::int32_t>(w));
-        }
+    // Which walls each particle is near, as one bit per wall (a loop over particles per wall,
+    // which vectorises), then the list in particle order: 1.3 ms at 107,800 particles as a
+    // particle-by-particle search with appends (docs/performance.md, "Session 9").
+    if (walls_.size() > 32) throw InvalidParameter("wall count", double(walls_.size()), "at most 32 (a bit each)");
+    std::vector<std::uint32_t> near_walls(static_cast<std::size_t>(n), 0u);
+    std::uint32_t* near = near_walls.data();
+    const real* x = store_.position.data();
+    const real* r = store_.radius.data();
+    const real skin = params_.skin;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const Vec3& pw = walls_[w].point;
+      const Vec3& nw = walls_[w].normal;
+      const auto bit = static_cast<std::uint32_t>(1u << w);
+      for (Index i = 0; i < n; ++i) {
+        const real distance = (x[3 * i] - pw[0]) * nw[0] + (x[3 * i + 1] - pw[1]) * nw[1] + (x[3 * i + 2] - pw[2]) * nw[2];
+        near[i] |= distance < r[i] + skin ? bit : 0u;
       }
     }
+    for (Index i = 0; i < n; ++i)
+      if (near[i] != 0u)
+        for (std::size_t w = 0; w < walls_.size(); ++w)
+          if (near[i] >> w & 1u) {
+            wall_particle_.push_back(static_cast<std::int32_t>(i));
+            wall_index_.push_back(static_cast<std::int32_t>(w));
+          }
     wall_particle_.shrink_to_fit();
     wall_index_.shrink_to_fit();
     if constexpr (has_history) {
@@ -650,6 +694,12 @@ class DemEngine {
       const HistoryReal* h = pair_history_.data();
       std::uint8_t* flag = touching_.data();
       // Integer ORs, no branch: the flags of a settled bed are unpredictable (about half set).
+      const int team = rebuild_threads();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#else
+      (void)team;
+#endif
       for (std::size_t k = 0; k < m; ++k) {
         unsigned set = 0;
         for (int c = 0; c < history_size; ++c) set |= static_cast<unsigned>(h[k * history_size + c] != HistoryReal(0));

@@ -199,21 +199,23 @@ class HalfPairList {
   };
 
   // A growable buffer of neighbour indices left uninitialised (it is always written before it is
-  // read), kept between builds.
-  struct IndexBuffer {
+  // read), one per thread. A cache line each: the threads' buffers sat in one line, and the scan
+  // updated `size` after every run of cells, so two threads' builds were slower than one's
+  // (docs/performance.md, "Session 9"); the scan now also keeps the count in a local.
+  struct alignas(64) IndexBuffer {
     std::unique_ptr<std::int32_t[]> data;
     std::size_t size = 0;
     std::size_t capacity = 0;
-    // Room for `extra` more entries; returns where the next one goes.
-    std::int32_t* reserve(std::size_t extra) {
-      if (size + extra > capacity) {
-        const std::size_t grown = std::max({2 * capacity, size + extra, std::size_t{4096}});
+    // Room for `extra` more entries after the first `used`; returns where the next one goes.
+    std::int32_t* reserve(std::size_t used, std::size_t extra) {
+      if (used + extra > capacity) {
+        const std::size_t grown = std::max({2 * capacity, used + extra, std::size_t{4096}});
         std::unique_ptr<std::int32_t[]> bigger(new std::int32_t[grown]);
-        if (size > 0) std::memcpy(bigger.get(), data.get(), size * sizeof(std::int32_t));
+        if (used > 0) std::memcpy(bigger.get(), data.get(), used * sizeof(std::int32_t));
         data = std::move(bigger);
         capacity = grown;
       }
-      return data.get() + size;
+      return data.get() + used;
     }
   };
 
@@ -308,6 +310,7 @@ class HalfPairList {
     const std::int32_t mid_count = grid_.counts()[static_cast<std::size_t>(mid_axis)];
     const std::int32_t mid_stride = grid_.strides()[static_cast<std::size_t>(mid_axis)];
     const std::int32_t slow_stride = grid_.strides()[static_cast<std::size_t>(slow_axis)];
+    std::size_t used = out.size;
     for (Index i = i0; i < i1; ++i) {
       const std::int32_t k = bins_.rank[static_cast<std::size_t>(i)];
       const std::int32_t own = bins_.cell[static_cast<std::size_t>(i)];
@@ -322,7 +325,7 @@ class HalfPairList {
       const int run_n = grid_.fast_runs(own_fast, runs);
       const SortedParticle p = sorted[k];
       const real reach = p.radius + skin;
-      const std::size_t before = out.size;
+      const std::size_t before = used;
       for (int s = 0; s < slow_n; ++s) {
         for (int m = 0; m < mid_n; ++m) {
           const std::int32_t row = slows[s] * slow_stride + mids[m] * mid_stride;
@@ -336,7 +339,7 @@ class HalfPairList {
               if (lo <= own_fast) begin = k + 1;  // own cell after this particle, then larger cells
             }
             if (begin >= end) continue;
-            std::int32_t* dst = out.reserve(static_cast<std::size_t>(end - begin));
+            std::int32_t* dst = out.reserve(used, static_cast<std::size_t>(end - begin));
             std::size_t written = 0;
             for (std::int32_t b = begin; b < end; ++b) {
               const SortedParticle& o = sorted[b];
@@ -350,12 +353,13 @@ class HalfPairList {
               const bool candidate = dx * dx + dy * dy + dz * dz < cut * cut;
               written += Half ? candidate : (candidate && j > i);
             }
-            out.size += written;
+            used += written;
           }
         }
       }
-      offsets_[static_cast<std::size_t>(i + 1)] = static_cast<Index>(out.size - before);
+      offsets_[static_cast<std::size_t>(i + 1)] = static_cast<Index>(used - before);
     }
+    out.size = used;
   }
 
   CellGrid grid_;

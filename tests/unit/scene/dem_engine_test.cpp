@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 using namespace fluidbed;
@@ -132,4 +133,51 @@ TEST_CASE("guards refuse an unstable dt and bad particles; run-time checks name 
   DemEngine<scene::PaperDemRecipe> engine(p, paper_table(), box(1e-3), params);
   engine.particles().velocity(0, 0) = std::nan("");
   CHECK_THROWS_WITH(engine.step(), Catch::Contains("particle id 0") && Catch::Contains("velocity.x"));
+}
+
+// check_state (at every rebuild and every check_every_steps) flags in one pass without
+// messages, then names the first offender in particle order, velocity before position.
+TEST_CASE("the state check names the first bad particle and the quantity", "[scene]") {
+  particles::ParticleStore p;
+  p.resize(3);
+  for (Index i = 0; i < 3; ++i) p.set_sphere(i, Vec3(0.2e-3 + 0.3e-3 * real(i), 0.5e-3, 0.5e-3), 75e-6, 1000.0);
+  DemEngine<scene::PaperDemRecipe>::Params params;
+  params.dt = 3.25e-7;
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    const char* what;
+    void (*spoil)(particles::ParticleStore&);
+    const char* expected;  // the message names the particle and the quantity
+  };
+  const Case cases[] = {
+      {"fast", [](particles::ParticleStore& q) { q.velocity(1, 1) = -60.0; }, "particle id 1, speed"},
+      {"NaN velocity", [](particles::ParticleStore& q) { q.velocity(2, 2) = std::nan(""); }, "particle id 2, velocity.z"},
+      {"NaN position", [](particles::ParticleStore& q) { q.position(0, 1) = std::nan(""); }, "particle id 1, position.x"},
+      {"outside a wall", [](particles::ParticleStore& q) { q.position(1, 2) = 1.2e-3; }, "particle id 2, position.y"},
+      {"infinite", [](particles::ParticleStore& q) { q.position(2, 0) = std::numeric_limits<double>::infinity(); },
+       "particle id 0, position.z"},
+      {"two bad: the first", [](particles::ParticleStore& q) {
+         q.velocity(0, 2) = 70.0;
+         q.position(0, 1) = std::nan("");
+       }, "particle id 1, position.x"},
+      {"velocity before position", [](particles::ParticleStore& q) {
+         q.position(0, 1) = std::nan("");
+         q.velocity(1, 1) = std::nan("");
+       }, "particle id 1, velocity.y"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    DemEngine<scene::PaperDemRecipe> engine(p, paper_table(), box(1e-3), params);
+    CHECK_NOTHROW(engine.check_state());
+    c.spoil(engine.particles());
+    CHECK_THROWS_WITH(engine.check_state(), Catch::Contains(c.expected));
+  }
+  // On a periodic axis a position past the box is no error (it is wrapped), a non-finite one is.
+  search::Domain periodic = box(1e-3);
+  periodic.periodic[0] = true;
+  DemEngine<scene::PaperDemRecipe> engine(p, paper_table(), periodic, params);
+  engine.particles().position(0, 2) = 1.5e-3;
+  CHECK_NOTHROW(engine.check_state());
+  engine.particles().position(0, 2) = inf;
+  CHECK_THROWS_WITH(engine.check_state(), Catch::Contains("particle id 2, position.x"));
 }
