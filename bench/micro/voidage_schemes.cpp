@@ -4,7 +4,8 @@
 // Divided (three sub-point sets) and Centroid, and the error each makes in the cell voidage
 // against ExactOverlap (max and RMS over cells). Grid: 12 x 82 x 1 cells of 0.45 x 0.6 x 1.25 mm
 // (2-D, case 1 height 0.049 m), 109,000 spheres of d = 150 um at random positions (mean eps 0.42).
-// Also the voidage field and the Beetstra interphase-force kernel per particle.
+// Also the voidage field, the Beetstra interphase-force kernel per particle, and its pass with
+// the drag coefficients held (apply_held) on 1 and 2 threads.
 // Prints Google Benchmark's table (counters: ns_per_particle from thread CPU time, eps_err_max,
 // eps_err_rms, weights_per_particle) and, at exit, one JSON line with the same for every variant
 // (ns_per_particle there is the fastest of the repetitions, e.g. --benchmark_repetitions=5).
@@ -17,12 +18,15 @@
 
 #include <benchmark/benchmark.h>
 
-#include <ctime>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <random>
 #include <string>
+#include <tuple>
+#include <vector>
 
 using namespace fluidbed;
 using namespace fluidbed::voidage;
@@ -186,6 +190,44 @@ void BM_InterphaseForces_Beetstra(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+// The held-coefficient pass (CoupledScene between drag-law evaluations): the gather of u and
+// grad p, the forces and the reaction scatter, with the scatter's index kept (as between two
+// voidage updates). Argument: OpenMP threads.
+void BM_InterphaseForces_Held(benchmark::State& state) {
+  const Bed& b = bed();
+  // The particles in the DEM's order (sorted along y, then x, in 0.18 mm layers, like its cell
+  // sort), so that a cell's particles are near one another in memory, as in CoupledScene.
+  const Index n = b.radius.size();
+  std::vector<Index> order(static_cast<std::size_t>(n));
+  for (Index p = 0; p < n; ++p) order[static_cast<std::size_t>(p)] = p;
+  auto layer = [&](Index p, int a) { return std::floor(b.position(a, p) / 0.18e-3); };
+  std::sort(order.begin(), order.end(), [&](Index p, Index q) {
+    return std::make_tuple(layer(p, 1), layer(p, 2), b.position(0, p)) < std::make_tuple(layer(q, 1), layer(q, 2), b.position(0, q));
+  });
+  Matrix3X position(3, n);
+  for (Index p = 0; p < n; ++p) position.col(p) = b.position.col(order[static_cast<std::size_t>(p)]);
+  TransferWeights w;
+  ExactOverlap{}.build(b.grid, position, b.radius, w);
+  ArrayX eps;
+  voidage_field(b.grid, w, b.volume, eps);
+  const Index cells = b.grid.cell_count();
+  const ArrayX rho = ArrayX::Constant(cells, 1.13);
+  Matrix3X u = Matrix3X::Zero(3, cells), grad_p = Matrix3X::Zero(3, cells);
+  u.row(1).setConstant(0.02);
+  grad_p.row(1).setConstant(-5890.0);
+  const coupling::GasAtCells gas{&eps, &rho, &u, &grad_p, 1.8e-5, b.grid.cell_volume()};
+  const Matrix3X v = Matrix3X::Zero(3, n);
+  Matrix3X f = Matrix3X::Zero(3, n), cell_f = Matrix3X::Zero(3, cells);
+  const coupling::InterphaseForces<drag::Beetstra> kernel;
+  const int threads = static_cast<int>(state.range(0));
+  kernel.apply(w, gas, v, b.radius, f, cell_f, nullptr, threads);
+  for (auto _ : state) {
+    kernel.apply_held(w, gas, v, b.radius, f, cell_f, threads);
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
 }  // namespace
 
 BENCHMARK(BM_Exact)->Unit(benchmark::kMillisecond);
@@ -200,3 +242,4 @@ BENCHMARK(BM_Divided_3x10_NoInsideShortcut)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Centroid)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoidageField)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InterphaseForces_Beetstra)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InterphaseForces_Held)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

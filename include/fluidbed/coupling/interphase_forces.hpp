@@ -181,29 +181,49 @@ class InterphaseForces {
     // changes them calls weights_changed()): their cells are not scanned again every step.
     const bool indexed = scatter_.indexes(weights, gas.cell_count());
     check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density, !indexed);
-    const Matrix3X& u_c = *gas.velocity;
-    const Matrix3X& grad_p_c = *gas.pressure_gradient;
     drag_.resize(3, n);
+    // Raw pointers, the written ones __restrict, and the sums in named scalars: through the
+    // Eigen objects the data pointers were reloaded after every store (0.93 -> 0.81 ms at
+    // 109,000 particles, bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
+    const Index* __restrict offset = weights.offsets.data();
+    const Index* __restrict cell = weights.cells.data();
+    const real* __restrict weight = weights.weights.data();
+    const real* __restrict u_c = gas.velocity->data();
+    const real* __restrict grad_p_c = gas.pressure_gradient->data();
+    const real* __restrict v = particle_velocity.data();
+    const real* __restrict r = radius.data();
+    const real* __restrict coefficient = coefficient_.data();
+    real* __restrict force = particle_force.data();
+    real* __restrict drag = drag_.data();
     const bool parallel = threads > 1 && n >= parallel_threshold;
     (void)parallel;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
 #endif
     for (Index p = 0; p < n; ++p) {
-      Vec3 u = Vec3::Zero(), grad_p = Vec3::Zero();
-      for (Index k = weights.begin(p); k < weights.end(p); ++k) {
-        const Index c = weights.cell(k);
-        const real w = weights.weight(k);
-        u += w * u_c.col(c);
-        grad_p += w * grad_p_c.col(c);
+      real ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0;  // u and grad p at the particle
+      for (Index k = offset[p]; k < offset[p + 1]; ++k) {
+        const real* u = u_c + 3 * cell[k];
+        const real* g = grad_p_c + 3 * cell[k];
+        const real w = weight[k];
+        ux += w * u[0];
+        uy += w * u[1];
+        uz += w * u[2];
+        gx += w * g[0];
+        gy += w * g[1];
+        gz += w * g[2];
       }
-      const real d = 2.0 * radius(p);
+      const real d = 2.0 * r[p];
       const real volume = (pi / 6.0) * d * d * d;
-      const Vec3 slip = u - particle_velocity.col(p);
-      const Vec3 f_drag = coefficient_(p) * slip;
-      const Vec3 f_pressure = -volume * grad_p;  // apply()'s expressions (to the few ulps of FMA contraction)
-      particle_force.col(p) += f_drag + f_pressure;
-      drag_.col(p) = f_drag;
+      const real* vp = v + 3 * p;
+      // f_drag = K (u - v), f_pressure = -V grad p: apply()'s expressions (to FMA contraction).
+      const real fx = coefficient[p] * (ux - vp[0]), fy = coefficient[p] * (uy - vp[1]), fz = coefficient[p] * (uz - vp[2]);
+      force[3 * p] += fx + -volume * gx;
+      force[3 * p + 1] += fy + -volume * gy;
+      force[3 * p + 2] += fz + -volume * gz;
+      drag[3 * p] = fx;
+      drag[3 * p + 1] = fy;
+      drag[3 * p + 2] = fz;
     }
     if (!indexed) scatter_.index(weights, gas.cell_count());
     scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), parallel ? threads : 1);
