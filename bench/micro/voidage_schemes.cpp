@@ -166,18 +166,31 @@ void BM_VoidageField(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * b.radius.size());
 }
 
+// A fluidized bed's gas on the bed's grid, with the exact voidage of `position`: weights, eps,
+// rho, u (0.02 m/s up) and grad p (the bed's weight), for the interphase-force benches.
+struct GasOnBed {
+  TransferWeights weights;
+  ArrayX eps, rho;
+  Matrix3X u, grad_p;
+  GasOnBed(const Bed& b, const Matrix3X& position) {
+    ExactOverlap{}.build(b.grid, position, b.radius, weights);
+    voidage_field(b.grid, weights, b.volume, eps);
+    const Index cells = b.grid.cell_count();
+    rho = ArrayX::Constant(cells, 1.13);
+    u = Matrix3X::Zero(3, cells);
+    grad_p = Matrix3X::Zero(3, cells);
+    u.row(1).setConstant(0.02);
+    grad_p.row(1).setConstant(-5890.0);
+  }
+  coupling::GasAtCells at_cells(const Bed& b) const { return {&eps, &rho, &u, &grad_p, 1.8e-5, b.grid.cell_volume()}; }
+};
+
 void BM_InterphaseForces_Beetstra(benchmark::State& state) {
   const Bed& b = bed();
-  TransferWeights w;
-  ExactOverlap{}.build(b.grid, b.position, b.radius, w);
-  ArrayX eps;
-  voidage_field(b.grid, w, b.volume, eps);
+  const GasOnBed bed_gas(b, b.position);
+  const TransferWeights& w = bed_gas.weights;
+  const coupling::GasAtCells gas = bed_gas.at_cells(b);
   const Index cells = b.grid.cell_count(), n = b.radius.size();
-  const ArrayX rho = ArrayX::Constant(cells, 1.13);
-  Matrix3X u = Matrix3X::Zero(3, cells), grad_p = Matrix3X::Zero(3, cells);
-  u.row(1).setConstant(0.02);
-  grad_p.row(1).setConstant(-5890.0);
-  const coupling::GasAtCells gas{&eps, &rho, &u, &grad_p, 1.8e-5, b.grid.cell_volume()};
   const Matrix3X v = Matrix3X::Zero(3, n);
   Matrix3X f(3, n), cell_f(3, cells);
   const coupling::InterphaseForces<drag::Beetstra> kernel;
@@ -206,16 +219,10 @@ void BM_InterphaseForces_Held(benchmark::State& state) {
   });
   Matrix3X position(3, n);
   for (Index p = 0; p < n; ++p) position.col(p) = b.position.col(order[static_cast<std::size_t>(p)]);
-  TransferWeights w;
-  ExactOverlap{}.build(b.grid, position, b.radius, w);
-  ArrayX eps;
-  voidage_field(b.grid, w, b.volume, eps);
+  const GasOnBed bed_gas(b, position);
+  const TransferWeights& w = bed_gas.weights;
+  const coupling::GasAtCells gas = bed_gas.at_cells(b);
   const Index cells = b.grid.cell_count();
-  const ArrayX rho = ArrayX::Constant(cells, 1.13);
-  Matrix3X u = Matrix3X::Zero(3, cells), grad_p = Matrix3X::Zero(3, cells);
-  u.row(1).setConstant(0.02);
-  grad_p.row(1).setConstant(-5890.0);
-  const coupling::GasAtCells gas{&eps, &rho, &u, &grad_p, 1.8e-5, b.grid.cell_volume()};
   const Matrix3X v = Matrix3X::Zero(3, n);
   Matrix3X f = Matrix3X::Zero(3, n), cell_f = Matrix3X::Zero(3, cells);
   const coupling::InterphaseForces<drag::Beetstra> kernel;
