@@ -87,7 +87,7 @@ inline Index axis_index(const fluid::Grid& g, int a, real x) {
 
 // The throws of check_sphere_on_axis and axis_span, out of line: with their messages built
 // inline the per-particle checks were not inlined into the schemes' loops (a quarter of
-// ExactOverlap's build time; docs/coupling.md).
+// ExactOverlap's build time; docs/performance.md, "Session 9").
 FLUIDBED_COLD_THROW inline void throw_sphere_off_axis(int a, real x, Index p) {
   if (!std::isfinite(x))
     throw RunAborted(-1, "particle " + std::to_string(p), axis_name(a), x, "non-finite position in a voidage scheme");
