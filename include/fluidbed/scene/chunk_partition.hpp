@@ -1,7 +1,11 @@
 // How DemEngine's threaded pair loop cuts the rows of a half pair list (row i: the candidates
 // listed under particle i) so that no two threads add into the same particle's force, with no
 // atomics and no per-thread force buffers:
-// - the rows are cut into `team` contiguous chunks of about equal work (candidates + rows);
+// - the rows are cut into `team` contiguous chunks of about equal work: rows + candidates +
+//   contact_weight x contacts, when the caller counts each row's contacts (a contact costs the
+//   contact law and the sums on top of the candidate test: about 3 candidates' worth in the
+//   engine's profile, docs/performance.md "Session 9"; without that term the chunk holding the
+//   bed's compressed bottom took 24 % longer than the one holding its surface);
 // - chunk t's interior rows [inner_begin[t], inner_end[t]) write only to particles of the chunk
 //   itself, so the threads run their interiors at once, straight into the shared arrays;
 // - the rows left between two interiors (a seam: rows whose pairs cross a chunk boundary) run
@@ -36,16 +40,27 @@ struct ChunkPartition {
     return rows;
   }
 
-  // `offsets` (n + 1 entries) and `neighbors`: the half list's rows; `team` >= 1 chunks.
-  void build(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors, Index n, int team) {
+  static constexpr Index contact_weight = 3;  // a contact's work, in candidates
+
+  // `offsets` (n + 1 entries) and `neighbors`: the half list's rows; `team` >= 1 chunks;
+  // `row_contacts`: null, or each row's candidates in contact now (n entries).
+  void build(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors, Index n, int team,
+             const std::int32_t* row_contacts = nullptr) {
     team = std::max(1, team);
     begin.assign(static_cast<std::size_t>(team + 1), n);
     begin[0] = 0;
-    const Index work = offsets[static_cast<std::size_t>(n)] + n;
-    Index i = 0;
+    // Work before row i: i + offsets[i] + contact_weight x (contacts of the rows before i).
+    Index contacts_total = 0;
+    if (row_contacts && team > 1)
+      for (Index r = 0; r < n; ++r) contacts_total += row_contacts[r];
+    const Index work = offsets[static_cast<std::size_t>(n)] + n + contact_weight * contacts_total;
+    Index i = 0, contacts_before = 0;
     for (int t = 1; t < team; ++t) {
       const Index target = work * t / team;
-      while (i < n && offsets[static_cast<std::size_t>(i)] + i < target) ++i;
+      while (i < n && offsets[static_cast<std::size_t>(i)] + i + contact_weight * contacts_before < target) {
+        if (row_contacts) contacts_before += row_contacts[i];
+        ++i;
+      }
       begin[static_cast<std::size_t>(t)] = i;
     }
     // Rows that write below or above their chunk (a particle's row also writes itself), found

@@ -664,13 +664,20 @@ class DemEngine {
   // Fewer particles than this per chunk: the chunks' set-up costs more than the threads save.
   static constexpr Index min_particles_per_chunk = 2000;
 
-  // Cuts the particles into contiguous chunks of about equal work (candidates + particles), each
-  // with its interior and seam rows (scene/chunk_partition.hpp).
+  // Cuts the particles into contiguous chunks of about equal work (particles + candidates + the
+  // contacts of the last evaluation, weighted), each with its interior and seam rows
+  // (scene/chunk_partition.hpp).
   void partition_pairs() {
     const Index n = store_.size();
     const auto& nb = broad_phase_.neighbors();
     const int team = static_cast<int>(std::max<Index>(1, std::min<Index>(threads_, n / min_particles_per_chunk)));
-    partition_.build(broad_phase_.offsets(), nb, n, team);
+    if (team > 1) {
+      count_row_contacts();
+      partition_.build(broad_phase_.offsets(), nb, n, team, row_contacts_.data());
+      std::vector<std::int32_t>().swap(row_contacts_);
+    } else {
+      partition_.build(broad_phase_.offsets(), nb, n, team);
+    }
     // The pair kernel indexes with 32-bit ints (what GCC can gather with).
     const double reach = std::max(3.0 * double(n), double(std::max(1, history_size)) * double(nb.size()));
     if (reach >= 2147483647.0)
@@ -678,6 +685,35 @@ class DemEngine {
     blocks_.resize(static_cast<std::size_t>(team));
     for (auto& block : blocks_) block.reserve(Kernel::Block::default_capacity);
     refresh_touching();
+  }
+
+  // row_contacts_[i]: row i's candidates in contact now (the pair kernel's test), for the
+  // partition's work estimate: a contact costs about 3 candidates' test (chunk_partition.hpp).
+  void count_row_contacts() {
+    const Index n = store_.size();
+    const Index* off = broad_phase_.offsets().data();
+    const std::int32_t* nb = broad_phase_.neighbors().data();
+    const real* x = store_.position.data();
+    const real* radius = store_.radius.data();
+    const bool periodic = domain_.any_periodic();
+    row_contacts_.assign(static_cast<std::size_t>(n), 0);
+    const int team = rebuild_threads();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#else
+    (void)team;
+#endif
+    for (Index i = 0; i < n; ++i) {
+      std::int32_t count = 0;
+      for (Index k = off[i]; k < off[i + 1]; ++k) {
+        const Index j = nb[k];
+        Vec3 d(x[3 * j] - x[3 * i], x[3 * j + 1] - x[3 * i + 1], x[3 * j + 2] - x[3 * i + 2]);
+        if (periodic) d = domain_.minimum_image(d);
+        const real rsum = radius[i] + radius[j];
+        count += d.squaredNorm() < rsum * rsum;
+      }
+      row_contacts_[static_cast<std::size_t>(i)] = count;
+    }
   }
 
   // touching_[k] is set when candidate k's history may be non-zero (it touched at the last
@@ -924,6 +960,7 @@ class DemEngine {
   bool force_rebuild_ = false;
   int threads_ = 1;
   ChunkPartition partition_;  // the pair loop's chunks, interiors and seams
+  std::vector<std::int32_t> row_contacts_;  // partition_pairs' scratch
   std::vector<typename Kernel::Block> blocks_;  // per chunk
   std::vector<std::uint8_t> touching_;   // per pair candidate (blocked kernel, recipes with history)
   bool blocked_ = false;                 // Params::pair_kernel resolved

@@ -121,3 +121,35 @@ TEST_CASE("chunk partition of an empty or tiny list", "[scene][threads]") {
   p.build(lonely.offsets, lonely.neighbors, 3, 4);
   check_partition(p, lonely, 3, 4);
 }
+
+TEST_CASE("chunk partition weighs each row's contacts", "[scene][threads]") {
+  // Contacts only in the first third of the rows (a compressed bottom under a loose surface):
+  // each counts contact_weight more, so the first chunk gets fewer rows.
+  const Index n = 20000;
+  const HalfList list = synthetic_list(n, 60, 0.0, 3);
+  std::vector<std::int32_t> contacts(static_cast<std::size_t>(n), 0);
+  for (Index i = 0; i < n / 3; ++i)
+    contacts[static_cast<std::size_t>(i)] = static_cast<std::int32_t>((list.offsets[i + 1] - list.offsets[i]) / 2);
+  auto work = [&](Index r0, Index r1) {
+    double w = double(list.offsets[r1] - list.offsets[r0] + r1 - r0);
+    for (Index i = r0; i < r1; ++i) w += double(ChunkPartition::contact_weight * contacts[static_cast<std::size_t>(i)]);
+    return w;
+  };
+  for (int team : {2, 3}) {
+    ChunkPartition plain, weighed;
+    plain.build(list.offsets, list.neighbors, n, team);
+    weighed.build(list.offsets, list.neighbors, n, team, contacts.data());
+    INFO("team " << team);
+    check_partition(weighed, list, n, team);
+    CHECK(weighed.begin[1] < plain.begin[1]);
+    // Equal weighted work to within one row's worth (1 + 8 candidates + 3 x 4 contacts at most).
+    const double share = work(0, n) / team;
+    for (int t = 0; t < team; ++t) CHECK(work(weighed.begin[t], weighed.begin[t + 1]) == Approx(share).margin(25.0));
+  }
+  // No contacts: the unweighted cut.
+  std::fill(contacts.begin(), contacts.end(), 0);
+  ChunkPartition plain, weighed;
+  plain.build(list.offsets, list.neighbors, n, 2);
+  weighed.build(list.offsets, list.neighbors, n, 2, contacts.data());
+  CHECK(weighed.begin == plain.begin);
+}
