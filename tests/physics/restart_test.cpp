@@ -46,6 +46,11 @@ void check_dem_restart(int threads) {
   CHECK(scene::load_checkpoint(*resumed, path).tag == "dem test");
   REQUIRE(resumed->step_count() == n_steps);
   REQUIRE(same_particles(resumed->particles(), first->particles()));
+  // The same thread chunks as the saved run: they are cut on the contacts at the list's build,
+  // which the checkpoint's reference positions restore (a cut on the current positions differs).
+  CHECK(resumed->pair_partition().begin == first->pair_partition().begin);
+  CHECK(resumed->pair_partition().inner_begin == first->pair_partition().inner_begin);
+  CHECK(resumed->pair_partition().inner_end == first->pair_partition().inner_end);
   for (int s = 0; s < m_steps; ++s) resumed->step();
 
   // The window holds list rebuilds (history remapped by id) and at least one reorder.

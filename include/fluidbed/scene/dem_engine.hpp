@@ -665,7 +665,7 @@ class DemEngine {
   static constexpr Index min_particles_per_chunk = 2000;
 
   // Cuts the particles into contiguous chunks of about equal work (particles + candidates + the
-  // contacts of the last evaluation, weighted), each with its interior and seam rows
+  // contacts at the list's build, weighted), each with its interior and seam rows
   // (scene/chunk_partition.hpp).
   void partition_pairs() {
     const Index n = store_.size();
@@ -687,13 +687,15 @@ class DemEngine {
     refresh_touching();
   }
 
-  // row_contacts_[i]: row i's candidates in contact now (the pair kernel's test), for the
-  // partition's work estimate: a contact costs about 3 candidates' test (chunk_partition.hpp).
+  // row_contacts_[i]: row i's candidates in contact at the list's build (the pair kernel's test
+  // on the build's positions), for the partition's work estimate: a contact costs about 3
+  // candidates' test (chunk_partition.hpp). The build's positions, not the current ones: a
+  // checkpoint restores them, so a restarted run cuts the same chunks and keeps its bits.
   void count_row_contacts() {
     const Index n = store_.size();
     const Index* off = broad_phase_.offsets().data();
     const std::int32_t* nb = broad_phase_.neighbors().data();
-    const real* x = store_.position.data();
+    const real* x = broad_phase_.reference_position().data();
     const real* radius = store_.radius.data();
     const bool periodic = domain_.any_periodic();
     row_contacts_.assign(static_cast<std::size_t>(n), 0);
