@@ -68,9 +68,29 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   const long long warmup = opt.integer("warmup"), steps = opt.integer("steps");
   const long rss_built = status_kib("VmRSS"), peak_built = status_kib("VmHWM");
   const long long rebuild_every = opt.integer("rebuild_every");
+  // --phases 1: DemEngine::step() as its three phases, each timed: begin (the skin check, a list
+  // rebuild when due, the force reset), the contact forces, finish (the integrator, the wrap).
+  using Clock = std::chrono::steady_clock;
+  double phase_seconds[3] = {0.0, 0.0, 0.0};
+  bool timing = false;
+  const bool phases = opt.integer("phases") == 1;
   auto step = [&](long long s) {
     if (rebuild_every > 0 && s > 0 && s % rebuild_every == 0) engine.invalidate_lists();
-    engine.step();
+    if (!phases) {
+      engine.step();
+      return;
+    }
+    const auto a = Clock::now();
+    engine.begin_step();
+    const auto b = Clock::now();
+    engine.compute_contact_forces();
+    const auto c = Clock::now();
+    engine.finish_step();
+    if (timing) {
+      phase_seconds[0] += std::chrono::duration<double>(b - a).count();
+      phase_seconds[1] += std::chrono::duration<double>(c - b).count();
+      phase_seconds[2] += std::chrono::duration<double>(Clock::now() - c).count();
+    }
   };
   if (warmup > 0) step(0);  // the first list build
   const long rss_first = status_kib("VmRSS"), peak_first = status_kib("VmHWM");
@@ -78,6 +98,7 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_seconds();
   const Index rebuilds0 = engine.list_rebuilds();
+  timing = true;
   for (long long s = 0; s < steps; ++s) step(warmup + s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_seconds = process_cpu_seconds() - cpu0;
@@ -93,6 +114,11 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
               (long long)(engine.list_rebuilds() - rebuilds0),
               double(engine.broad_phase().pair_count()) / double(std::max<Index>(1, store.size())),
               (long long)engine.seam_rows());
+  if (phases)
+    std::printf("phases [ms per step]: begin (skin check, rebuilds, force reset) %.3f, contact forces %.3f, finish "
+              "(integrator, wrap) %.3f\n",
+              1e3 * phase_seconds[0] / double(steps), 1e3 * phase_seconds[1] / double(steps),
+              1e3 * phase_seconds[2] / double(steps));
   const long rss_end = status_kib("VmRSS"), peak_end = status_kib("VmHWM");
   std::printf("memory [KiB]: after construction RSS %ld (peak %ld), after the warm-up's first step %ld (peak %ld), at the end %ld "
               "(peak %ld, %.0f B/particle)\n",
@@ -228,6 +254,7 @@ int main(int argc, char** argv) {
   opt.add_int("compare_history", 0, "1: time the paper recipe with the history stored as double and as float, alternating", 0, 1);
   opt.add_int("compare_ring", 0, "1: time the paper recipe with the AB3 rings stored as double and as float, alternating", 0, 1);
   opt.add_int("block", 20, "steps per block of --compare_history / --compare_ring", 1);
+  opt.add_int("phases", 0, "1: time the step's phases apart (begin_step, contact forces, finish_step)", 0, 1);
   opt.add_string("pair_kernel", "automatic", "pair-force kernel (automatic: blocked under -fno-math-errno)",
                  {"automatic", "single_pass", "blocked"});
   try {

@@ -62,7 +62,9 @@ struct TangentialLinear {
     const Real3 velocity = tangential_velocity_lane(g);
     const real stiffness = c.stiffness_ratio * normal.secant_stiffness;
     const real damping = c.dashpot_factor * std::sqrt(g.effective_mass * normal.secant_stiffness);
-    const real force_limit = c.friction * std::abs(normal.force);
+    // std::fabs, a builtin: std::abs is not inlined into the pair kernel, whose optimize
+    // options differ (scene/pair_kernel.hpp), and the call would keep it from vectorising.
+    const real force_limit = c.friction * std::fabs(normal.force);
     return tangential_spring_step(g.normal, velocity, stiffness, damping, force_limit, xi, dt);
   }
 

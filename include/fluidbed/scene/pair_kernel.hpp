@@ -10,8 +10,9 @@
 //        contact list; the per-candidate `touching` flag says whether the history may be
 //        non-zero, so a contact that ended is zeroed without reading its history;
 //     (between A and B the lines of the block's contacts are prefetched)
-//     B. every contact of the block: the contact law on plain reals, which GCC vectorises
-//        (gathers, scatters to the history, masked selects) when sqrt need not set errno;
+//     B. every contact of the block: its inputs copied into the block in contact order
+//        (stage_block, scalar loads), then the contact law on those arrays, which GCC
+//        vectorises (contiguous loads, selects) when sqrt need not set errno;
 //     C. forces and torques added in the candidate order of the single pass.
 // Tangential history: history_size values of type HistoryReal (real or float) per candidate k,
 // zero when the contact starts; the law runs in real on a copy, stored back rounded.
@@ -44,9 +45,12 @@
 #define FLUIDBED_DEM_PREFETCH(address, for_write) ((void)0)
 #endif
 // sqrt that need not set errno is what lets GCC vectorise the pair kernel (and drop a branch
-// per sqrt); the kernel's arguments are never negative, so no errno is lost.
+// per sqrt); the kernel's arguments are never negative, so no errno is lost. No trapping math:
+// GCC sinks the law's guarded divisions into branches, and without AVX-512's masks it will not
+// if-convert a division that might trap, so pass B stayed scalar on AVX2. Nothing enables FP
+// traps, and the option changes no value.
 #if defined(__GNUC__) && !defined(__clang__)
-#define FLUIDBED_DEM_KERNEL_OPTIONS __attribute__((optimize("no-math-errno")))
+#define FLUIDBED_DEM_KERNEL_OPTIONS __attribute__((optimize("no-math-errno", "no-trapping-math")))
 #else
 #define FLUIDBED_DEM_KERNEL_OPTIONS
 #endif
@@ -94,18 +98,25 @@ class PairForceKernel {
 
   // One chunk's contact list for a block of particles, structure of arrays: the pair (i, j),
   // its candidate index k, the separation x_j - x_i and its square (pass A), and the force on
-  // i and n x F_t (pass B). Entries past the contacts are scratch. A few kB, reused.
+  // i and n x F_t (pass B). Entries past the contacts are scratch. About 56 kB per thread
+  // at the default capacity (most of it touched only for the contacts), reused.
   struct Block {
     static constexpr std::size_t default_capacity = 256;
     std::vector<std::int32_t> i, j, k;
     std::vector<real> dx, dy, dz, dist2, fx, fy, fz, tx, ty, tz;
+    // Staged per contact before pass B (stage_block), so that pass B reads every input in
+    // order and gathers nothing: R_i + R_j, R_i R_j, m_i + m_j, m_i m_j, v_i - v_j,
+    // R_i w_i + R_j w_j and the history as real (pass B's result, stored back by pass C).
+    std::vector<real> rsum, rprod, msum, mprod, vx, vy, vz, sx, sy, sz, hx, hy, hz;
     std::size_t capacity() const { return i.size(); }
     void reserve(std::size_t count) {
       if (count <= capacity()) return;
       for (auto* a : {&i, &j, &k}) a->resize(count);
-      for (auto* a : {&dx, &dy, &dz, &dist2, &fx, &fy, &fz}) a->resize(count);
+      for (auto* a : {&dx, &dy, &dz, &dist2, &fx, &fy, &fz, &rsum, &rprod, &msum, &mprod, &vx, &vy, &vz}) a->resize(count);
       if constexpr (integrates_rotation)
-        for (auto* a : {&tx, &ty, &tz}) a->resize(count);
+        for (auto* a : {&tx, &ty, &tz, &sx, &sy, &sz}) a->resize(count);
+      if constexpr (has_history)
+        for (auto* a : {&hx, &hy, &hz}) a->resize(count);
     }
   };
 
@@ -197,6 +208,7 @@ class PairForceKernel {
         FLUIDBED_DEM_PREFETCH(force + 3 * bj[c], 1);
         if constexpr (integrates_rotation) FLUIDBED_DEM_PREFETCH(torque + 3 * bj[c], 1);
       }
+      stage_block(in, block, n);
       evaluate_block(in, block, n);  // pass B
       // Pass C, contact by contact; a particle's contacts are consecutive.
       const real* __restrict fx = block.fx.data();
@@ -212,6 +224,12 @@ class PairForceKernel {
         real fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
         for (; c < n && bi[c] == p; ++c) {
           const std::int32_t j = bj[c];
+          if constexpr (has_history) {
+            HistoryReal* __restrict h = history + history_size * bk[c];
+            h[0] = static_cast<HistoryReal>(block.hx[c]);
+            h[1] = static_cast<HistoryReal>(block.hy[c]);
+            h[2] = static_cast<HistoryReal>(block.hz[c]);
+          }
           fi0 += fx[c];
           fi1 += fy[c];
           fi2 += fz[c];
@@ -328,24 +346,80 @@ class PairForceKernel {
     return contacts;
   }
 
+  // Before pass B: the inputs of each block contact copied into the block in contact order,
+  // with scalar loads, so that pass B vectorises on contiguous loads alone. With gathers GCC 12
+  // kept pass B scalar under -march=znver3 with AVX2 (docs/performance.md, "Session 10"). The
+  // sums and products are the direct kernel's (bits equal up to FMA contraction).
+#if defined(__GNUC__) && !defined(__clang__)
+  __attribute__((noinline, optimize("no-tree-vectorize")))
+#endif
+  static void stage_block(const Inputs& in, Block& block, std::size_t n) {
+    const real* __restrict v = in.velocity;
+    const real* __restrict w = in.angular_velocity;
+    const real* __restrict radius = in.radius;
+    const real* __restrict mass = in.mass;
+    const std::int32_t* __restrict bi = block.i.data();
+    const std::int32_t* __restrict bj = block.j.data();
+    const std::int32_t* __restrict bk = block.k.data();
+    real* __restrict rsum = block.rsum.data();
+    real* __restrict rprod = block.rprod.data();
+    real* __restrict msum = block.msum.data();
+    real* __restrict mprod = block.mprod.data();
+    real* __restrict vx = block.vx.data();
+    real* __restrict vy = block.vy.data();
+    real* __restrict vz = block.vz.data();
+    real* __restrict sx = block.sx.data();
+    real* __restrict sy = block.sy.data();
+    real* __restrict sz = block.sz.data();
+    real* __restrict hx = block.hx.data();
+    real* __restrict hy = block.hy.data();
+    real* __restrict hz = block.hz.data();
+#if defined(__clang__)
+#pragma clang loop vectorize(disable)
+#endif
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::int32_t i = bi[c], j = bj[c];
+      const real ri = radius[i], rj = radius[j], mi = mass[i], mj = mass[j];
+      rsum[c] = ri + rj;
+      rprod[c] = ri * rj;
+      msum[c] = mi + mj;
+      mprod[c] = mi * mj;
+      vx[c] = v[3 * i] - v[3 * j];
+      vy[c] = v[3 * i + 1] - v[3 * j + 1];
+      vz[c] = v[3 * i + 2] - v[3 * j + 2];
+      if constexpr (integrates_rotation) {
+        sx[c] = ri * w[3 * i] + rj * w[3 * j];
+        sy[c] = ri * w[3 * i + 1] + rj * w[3 * j + 1];
+        sz[c] = ri * w[3 * i + 2] + rj * w[3 * j + 2];
+      }
+      if constexpr (has_history) {
+        const HistoryReal* h = in.history + history_size * bk[c];
+        hx[c] = static_cast<real>(h[0]);
+        hy[c] = static_cast<real>(h[1]);
+        hz[c] = static_cast<real>(h[2]);
+      }
+    }
+    (void)w;
+    (void)bk;
+    (void)sx;
+    (void)sy;
+    (void)sz;
+    (void)hx;
+    (void)hy;
+    (void)hz;
+  }
+
   // Pass B: the contact law for block contacts [0, n). Outputs the force on i (fx, fy, fz)
   // and n x F_t (tx, ty, tz; torque on i is R_i n x F_t, on j R_j n x F_t).
   FLUIDBED_DEM_KERNEL_OPTIONS static void evaluate_block(const Inputs& in, Block& block, std::size_t n) {
     const ContactModel model = *in.model;
-    const real* v = in.velocity;
-    const real* w = in.angular_velocity;
-    const real* radius = in.radius;
-    const real* mass = in.mass;
     const std::int32_t* material = in.material;
     const Coefficients* coefficients = in.coefficients;
     const int materials = in.materials;
     const bool single = in.single_material;
-    HistoryReal* history_base = nullptr;
-    if constexpr (has_history) history_base = in.history;
     const real dt = in.dt;
     const std::int32_t* bi = block.i.data();
     const std::int32_t* bj = block.j.data();
-    const std::int32_t* bk = block.k.data();
     const real* dx = block.dx.data();
     const real* dy = block.dy.data();
     const real* dz = block.dz.data();
@@ -356,14 +430,24 @@ class PairForceKernel {
     real* tx = block.tx.data();
     real* ty = block.ty.data();
     real* tz = block.tz.data();
-    // Plain reals and 32-bit indices only: GCC 12 vectorises this body (gathers, scatters to
-    // the history, masked selects) but not one built from Eigen objects.
-    // By-value captures (a by-reference capture makes every pointer a memory load the stores
-    // might alias) and history copied through index arithmetic (GCC gathers base[index]).
+    const real* srsum = block.rsum.data();
+    const real* srprod = block.rprod.data();
+    const real* smsum = block.msum.data();
+    const real* smprod = block.mprod.data();
+    const real* svx = block.vx.data();
+    const real* svy = block.vy.data();
+    const real* svz = block.vz.data();
+    const real* ssx = block.sx.data();
+    const real* ssy = block.sy.data();
+    const real* ssz = block.sz.data();
+    real* shx = block.hx.data();
+    real* shy = block.hy.data();
+    real* shz = block.hz.data();
+    // Plain reals on the staged arrays only: GCC 12 vectorises this body (contiguous loads and
+    // stores, masked selects) but not one built from Eigen objects. By-value captures: a
+    // by-reference capture makes every pointer a memory load the stores might alias.
     auto body = [=](std::size_t c, const Coefficients& coefficient) FLUIDBED_DEM_INLINE_LAMBDA {
-      const int i = bi[c], j = bj[c];
-      const real ri = radius[i], rj = radius[j];
-      const real rsum = ri + rj;
+      const real rsum = srsum[c];
       const real dist = std::sqrt(dist2[c]);
       // One division, not three: 2.3 % of the step on the settled bed (docs/performance.md,
       // "Session 7"); every kernel and contact::pair_contact form the normal this way.
@@ -373,24 +457,29 @@ class PairForceKernel {
       g.normal[1] = dy[c] * inverse_dist;
       g.normal[2] = dz[c] * inverse_dist;
       g.overlap = rsum - dist;
-      g.effective_radius = ri * rj / rsum;
-      const real mi = mass[i], mj = mass[j];
-      g.effective_mass = mi * mj / (mi + mj);
-      for (int a = 0; a < 3; ++a) g.contact_velocity[a] = v[3 * i + a] - v[3 * j + a];
+      g.effective_radius = srprod[c] / rsum;
+      g.effective_mass = smprod[c] / smsum[c];
+      g.contact_velocity[0] = svx[c];
+      g.contact_velocity[1] = svy[c];
+      g.contact_velocity[2] = svz[c];
       if constexpr (integrates_rotation) {
-        contact::Real3 spin;
-        for (int a = 0; a < 3; ++a) spin[a] = ri * w[3 * i + a] + rj * w[3 * j + a];
+        const real spin[3] = {ssx[c], ssy[c], ssz[c]};
         g.contact_velocity[0] += spin[1] * g.normal[2] - spin[2] * g.normal[1];
         g.contact_velocity[1] += spin[2] * g.normal[0] - spin[0] * g.normal[2];
         g.contact_velocity[2] += spin[0] * g.normal[1] - spin[1] * g.normal[0];
       }
       contact::Real3 xi{{0.0, 0.0, 0.0}};
-      const int h = history_size * bk[c];
-      if constexpr (has_history)
-        for (int a = 0; a < 3; ++a) xi[a] = history_base[h + a];
+      if constexpr (has_history) {
+        xi[0] = shx[c];
+        xi[1] = shy[c];
+        xi[2] = shz[c];
+      }
       const contact::LaneForce f = model.evaluate_lane(g, coefficient, xi, dt);
-      if constexpr (has_history)
-        for (int a = 0; a < 3; ++a) history_base[h + a] = static_cast<HistoryReal>(xi[a]);
+      if constexpr (has_history) {
+        shx[c] = xi[0];
+        shy[c] = xi[1];
+        shz[c] = xi[2];
+      }
       fx[c] = f.force[0];
       fy[c] = f.force[1];
       fz[c] = f.force[2];
@@ -411,8 +500,6 @@ class PairForceKernel {
       for (std::size_t c = 0; c < n; ++c)
         body(c, coefficients[static_cast<std::size_t>(material[bi[c]] * materials + material[bj[c]])]);
     }
-    (void)bk;
-    (void)w;
     (void)tx;
     (void)ty;
     (void)tz;
