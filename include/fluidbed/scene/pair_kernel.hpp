@@ -98,7 +98,7 @@ class PairForceKernel {
 
   // One chunk's contact list for a block of particles, structure of arrays: the pair (i, j),
   // its candidate index k, the separation x_j - x_i and its square (pass A), and the force on
-  // i and n x F_t (pass B). Entries past the contacts are scratch. About 56 kB per thread
+  // i and n x F_t (pass B). Entries past the contacts are scratch. About 50 kB per thread
   // at the default capacity (most of it touched only for the contacts), reused.
   struct Block {
     static constexpr std::size_t default_capacity = 256;
