@@ -116,9 +116,9 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
               (long long)engine.seam_rows());
   if (phases)
     std::printf("phases [ms per step]: begin (skin check, rebuilds, force reset) %.3f, contact forces %.3f, finish "
-              "(integrator, wrap) %.3f\n",
-              1e3 * phase_seconds[0] / double(steps), 1e3 * phase_seconds[1] / double(steps),
-              1e3 * phase_seconds[2] / double(steps));
+                "(integrator, wrap) %.3f\n",
+                1e3 * phase_seconds[0] / double(steps), 1e3 * phase_seconds[1] / double(steps),
+                1e3 * phase_seconds[2] / double(steps));
   const long rss_end = status_kib("VmRSS"), peak_end = status_kib("VmHWM");
   std::printf("memory [KiB]: after construction RSS %ld (peak %ld), after the warm-up's first step %ld (peak %ld), at the end %ld "
               "(peak %ld, %.0f B/particle)\n",
