@@ -7,7 +7,8 @@
 // copies of a smaller settled bed) with the bed builder's 1 g low-restitution stage first;
 // --output writes the final state (to compare two builds' trajectories). --compare_history 1
 // times the history stored as double against float, interleaved in one process; --compare_ring 1
-// the same for the AB3 rings of past rates.
+// the same for the AB3 rings of past rates; --compare_prefetch 1 the pair kernel's lookahead
+// prefetch against none.
 #include <fluidbed/io/options.hpp>
 #include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/scene/bed_builder.hpp>
@@ -58,6 +59,7 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
   params.threads = static_cast<int>(opt.integer("threads"));
   params.return_memory_on_rebuild = opt.integer("return_memory") == 1;
+  params.prefetch_ahead = opt.integer("prefetch_ahead");
   const std::string kernel = opt.string("pair_kernel");
   params.pair_kernel = kernel == "blocked"       ? scene::PairKernel::blocked
                        : kernel == "single_pass" ? scene::PairKernel::single_pass
@@ -141,6 +143,24 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   return 0;
 }
 
+// Engines a and b: `warmup` untimed steps each, then `steps` each in alternating blocks of
+// `block`; seconds[0] and seconds[1] accumulate their stepping times.
+template <class A, class B>
+void step_alternating(A& a, B& b, long long warmup, long long steps, long long block, double seconds[2]) {
+  for (long long s = 0; s < warmup; ++s) {
+    a.step();
+    b.step();
+  }
+  for (long long done = 0; done < steps; done += block) {
+    const long long count = std::min(block, steps - done);
+    for (int which = 0; which < 2; ++which) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long long s = 0; s < count; ++s) which == 0 ? a.step() : b.step();
+      seconds[which] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  }
+}
+
 // Two variants of the paper's recipe that differ in one storage type (A: double, B: float),
 // stepped in alternating blocks of `block` steps in one process, so that both see the same
 // machine state (this VM's speed drifts by tens of percent over minutes). Prints both rates and
@@ -168,19 +188,8 @@ int compare_precision(const particles::ParticleStore& input, const search::Domai
   Double exact(input, table, domain, params);
   Float rounded(input, table, domain, float_params);
   const long long warmup = opt.integer("warmup"), steps = opt.integer("steps"), block = opt.integer("block");
-  for (long long s = 0; s < warmup; ++s) {
-    exact.step();
-    rounded.step();
-  }
   double seconds[2] = {0.0, 0.0};
-  for (long long done = 0; done < steps; done += block) {
-    const long long count = std::min(block, steps - done);
-    for (int which = 0; which < 2; ++which) {
-      const auto t0 = std::chrono::steady_clock::now();
-      for (long long s = 0; s < count; ++s) which == 0 ? exact.step() : rounded.step();
-      seconds[which] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-  }
+  step_alternating(exact, rounded, warmup, steps, block, seconds);
   const double n = double(input.size());
   const double rate_double = n * double(steps) / seconds[0], rate_float = n * double(steps) / seconds[1];
   // Velocities by particle id (the engines reorder their stores).
@@ -199,6 +208,43 @@ int compare_precision(const particles::ParticleStore& input, const search::Domai
               what.c_str(), (long long)input.size(), steps, exact.threads(), rate_double, rate_float, rate_float / rate_double,
               drift);
   return 0;
+}
+
+// The paper recipe without and with the pair kernel's lookahead prefetch (Params::prefetch_ahead
+// 0 against --prefetch_ahead), stepped in alternating blocks in one process as
+// compare_precision. The prefetch changes no value: the two runs must stay bit-identical, which
+// is checked and printed.
+int compare_prefetch(const particles::ParticleStore& input, const search::Domain& domain, const io::Options& opt) {
+  particles::MaterialTable table;
+  table.add(particles::paper_material());
+  using Engine = scene::DemEngine<scene::PaperDemRecipe>;
+  Engine::Params params;
+  params.dt = opt.real("dt");
+  if (opt.real("skin") > 0) params.skin = opt.real("skin");
+  params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
+  params.threads = static_cast<int>(opt.integer("threads"));
+  params.prefetch_ahead = 0;
+  Engine plain(input, table, domain, params);
+  params.prefetch_ahead = opt.integer("prefetch_ahead");
+  Engine ahead(input, table, domain, params);
+  const long long warmup = opt.integer("warmup"), steps = opt.integer("steps"), block = opt.integer("block");
+  double seconds[2] = {0.0, 0.0};
+  step_alternating(plain, ahead, warmup, steps, block, seconds);
+  const bool same = plain.particles().position == ahead.particles().position &&
+                    plain.particles().velocity == ahead.particles().velocity &&
+                    plain.particles().angular_velocity == ahead.particles().angular_velocity;
+  const double n = double(input.size());
+  const double rate_plain = n * double(steps) / seconds[0], rate_ahead = n * double(steps) / seconds[1];
+  std::printf("prefetch none %.3e, ahead %.3e particle-steps/s (ahead/none %.3f), %lld steps in blocks of %lld after %lld; "
+              "states %s\n",
+              rate_plain, rate_ahead, rate_ahead / rate_plain, steps, block, warmup,
+              same ? "bit-identical" : "DIFFER (a bug: the prefetch must not change values)");
+  std::printf("{\"bench\": \"dem_prefetch\", \"particles\": %lld, \"steps\": %lld, \"threads\": %d, "
+              "\"none_particle_steps_per_second\": %.6e, \"ahead_particle_steps_per_second\": %.6e, \"ahead_over_none\": %.4f, "
+              "\"bit_identical\": %s}\n",
+              (long long)input.size(), steps, plain.threads(), rate_plain, rate_ahead, rate_ahead / rate_plain,
+              same ? "true" : "false");
+  return same ? 0 : 1;
 }
 
 // The bed builder's second stage (1 g, restitution 0.3) on a given bed, e.g. copies of a settled
@@ -253,7 +299,9 @@ int main(int argc, char** argv) {
                  {"paper", "paper_double_history", "paper_double_ring", "frictionless"});
   opt.add_int("compare_history", 0, "1: time the paper recipe with the history stored as double and as float, alternating", 0, 1);
   opt.add_int("compare_ring", 0, "1: time the paper recipe with the AB3 rings stored as double and as float, alternating", 0, 1);
-  opt.add_int("block", 20, "steps per block of --compare_history / --compare_ring", 1);
+  opt.add_int("compare_prefetch", 0, "1: time the pair kernel without and with --prefetch_ahead, alternating", 0, 1);
+  opt.add_int("block", 20, "steps per block of --compare_history / --compare_ring / --compare_prefetch", 1);
+  opt.add_int("prefetch_ahead", -1, "pair kernel lookahead in particles (-1: the list's reach, 0: none)", -1);
   opt.add_int("phases", 0, "1: time the step's phases apart (begin_step, contact forces, finish_step)", 0, 1);
   opt.add_string("pair_kernel", "automatic", "pair-force kernel (automatic: blocked under -fno-math-errno)",
                  {"automatic", "single_pass", "blocked"});
@@ -304,6 +352,7 @@ int main(int argc, char** argv) {
     if (opt.integer("compare_history") == 1)
       return compare_precision<scene::PaperDemRecipeDoubleHistory, scene::WithHistoryReal<scene::PaperDemRecipe, float>>(
           store, domain, opt, "history");
+    if (opt.integer("compare_prefetch") == 1) return compare_prefetch(store, domain, opt);
     if (opt.integer("compare_ring") == 1)
       return compare_precision<scene::PaperDemRecipeDoubleRing,
                                scene::WithMotion<scene::PaperDemRecipe, integrate::AB3FloatRingMotion>>(store, domain, opt,

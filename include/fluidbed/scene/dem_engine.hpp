@@ -117,6 +117,12 @@ class DemEngine {
     // across rebuilds) for a slower rebuild, whose buffers are then faulted in afresh (at
     // 107,800 particles about 170 instead of 10 ms per rebuild; docs/performance.md).
     bool return_memory_on_rebuild = false;
+    // How far ahead of its current row the blocked pair kernel requests the particles' lines
+    // (x, v, w, R, m, F, T), in particles: -1 the list's reach (the largest j - i of a
+    // candidate, plus a margin), 0 none, k > 0 that many. A particle's lines are first touched
+    // as a candidate j at the reach; once the bed outgrows the cache those misses went unhidden
+    // (docs/performance.md, "Session 11"). The same values either way.
+    Index prefetch_ahead = -1;
 
     void validate() const {
       require_positive("dt", dt);
@@ -126,6 +132,8 @@ class DemEngine {
       require_non_negative("check_every_steps", check_every_steps);
       require_positive("max_speed", max_speed);
       require_non_negative("threads", threads);
+      if (prefetch_ahead < -1)
+        throw InvalidParameter("prefetch_ahead", static_cast<double>(prefetch_ahead), "-1 (the list's reach), 0 (none) or > 0");
       // Checked even when disabled: a NaN left in a switched-off guard is still bad input.
       dt_guard.validate();
     }
@@ -290,6 +298,8 @@ class DemEngine {
   Index pair_contact_count() const { return pair_contacts_; }
   Index wall_contact_count() const { return wall_contacts_; }
   Index list_rebuilds() const { return rebuilds_; }
+  // The pair kernel's lookahead in particles (Params::prefetch_ahead, resolved at each rebuild).
+  Index prefetch_ahead() const { return prefetch_ahead_; }
   // List rebuilds that reordered the particles (Params::sort_every_rebuilds): per-particle data
   // kept outside the engine (e.g. CoupledScene's transfer weights) is stale only after these.
   Index particle_reorders() const { return reorders_; }
@@ -685,7 +695,29 @@ class DemEngine {
     blocks_.resize(static_cast<std::size_t>(team));
     for (auto& block : blocks_) block.reserve(Kernel::Block::default_capacity);
     refresh_touching();
+    prefetch_ahead_ = params_.prefetch_ahead >= 0 ? params_.prefetch_ahead : list_reach() + prefetch_margin;
   }
+
+  // How far ahead the rows list their candidates: the 99th percentile over the rows of each
+  // row's largest j - i (j > i in the half list). A percentile, not the maximum: on a periodic
+  // axis the few rows at the seam list partners a whole period away.
+  Index list_reach() const {
+    const Index n = store_.size();
+    if (n == 0) return 0;
+    const auto& off = broad_phase_.offsets();
+    const std::int32_t* nb = broad_phase_.neighbors().data();
+    std::vector<std::int32_t> reach(static_cast<std::size_t>(n), 0);  // 32-bit: as the kernel's indices
+    for (Index i = 0; i < n; ++i) {
+      std::int32_t r = 0;
+      for (Index k = off[i]; k < off[i + 1]; ++k) r = std::max(r, nb[k] - static_cast<std::int32_t>(i));
+      reach[static_cast<std::size_t>(i)] = r;
+    }
+    const auto at = reach.begin() + static_cast<std::ptrdiff_t>(n - 1 - (n - 1) / 100);
+    std::nth_element(reach.begin(), at, reach.end());
+    return *at;
+  }
+  // Past the reach: a particle's lines are requested this many rows before its first touch.
+  static constexpr Index prefetch_margin = 16;
 
   // row_contacts_[i]: row i's candidates in contact at the list's build (the pair kernel's test
   // on the build's positions), for the partition's work estimate: a contact costs about 3
@@ -770,9 +802,11 @@ class DemEngine {
     if constexpr (integrates_rotation) store_.torque.setZero();
   }
 
-  // Pair forces of rows [i0, i1) (scene/pair_kernel.hpp), with thread `chunk`'s scratch blocks.
+  // Pair forces of rows [i0, i1) (scene/pair_kernel.hpp), with thread `chunk`'s scratch blocks;
+  // the rows write to particles below `write_end`, the bound of the kernel's lookahead prefetch
+  // (its requests for write must not pull another thread's lines).
   template <bool Periodic>
-  Index pair_range(int chunk, Index i0, Index i1) {
+  Index pair_range(int chunk, Index i0, Index i1, Index write_end) {
     real* force = store_.force.data();
     real* torque = store_.torque.data();
     const Index base = 0;
@@ -790,6 +824,8 @@ class DemEngine {
     in.dt = params_.dt;
     in.domain = &domain_;
     in.model = &model_;
+    in.prefetch_end = write_end;
+    in.lead = prefetch_ahead_;
     if (!blocked_) return Kernel::template direct<Periodic>(in, i0, i1, force, torque, base);
     auto& block = blocks_[static_cast<std::size_t>(chunk)];
     if constexpr (!has_walls) {
@@ -832,7 +868,7 @@ class DemEngine {
     };
     if (team == 1) {
       if (blocks_.empty()) blocks_.resize(1);
-      pair_contacts_ = pair_range<Periodic>(0, 0, store_.size());
+      pair_contacts_ = pair_range<Periodic>(0, 0, store_.size(), store_.size());
       count_wall_contacts();
       return;
     }
@@ -848,19 +884,22 @@ class DemEngine {
 #pragma omp for schedule(static, 1)
 #endif
       for (int t = 0; t < team; ++t)
-        contacts += pair_range<Periodic>(t, part.inner_begin[static_cast<std::size_t>(t)], part.inner_end[static_cast<std::size_t>(t)]);
+        contacts += pair_range<Periodic>(t, part.inner_begin[static_cast<std::size_t>(t)], part.inner_end[static_cast<std::size_t>(t)],
+                                         part.begin[static_cast<std::size_t>(t + 1)]);
       if (part.seams_disjoint) {
 #ifdef _OPENMP
 #pragma omp for schedule(static, 1)
 #endif
         for (int t = 0; t < seams; ++t)
-          contacts += pair_range<Periodic>(t, part.seams[static_cast<std::size_t>(t)].first, part.seams[static_cast<std::size_t>(t)].last);
+          contacts += pair_range<Periodic>(t, part.seams[static_cast<std::size_t>(t)].first, part.seams[static_cast<std::size_t>(t)].last,
+                                           part.seams[static_cast<std::size_t>(t)].hi);
       } else {
 #ifdef _OPENMP
 #pragma omp single
 #endif
         for (int t = 0; t < seams; ++t)
-          contacts += pair_range<Periodic>(0, part.seams[static_cast<std::size_t>(t)].first, part.seams[static_cast<std::size_t>(t)].last);
+          contacts += pair_range<Periodic>(0, part.seams[static_cast<std::size_t>(t)].first, part.seams[static_cast<std::size_t>(t)].last,
+                                           part.seams[static_cast<std::size_t>(t)].hi);
       }
     }
     pair_contacts_ = contacts;
@@ -967,6 +1006,7 @@ class DemEngine {
   std::vector<std::uint8_t> touching_;   // per pair candidate (blocked kernel, recipes with history)
   bool blocked_ = false;                 // Params::pair_kernel resolved
   bool initial_forces_done_ = false;
+  Index prefetch_ahead_ = 0;  // Params::prefetch_ahead resolved at each rebuild
 };
 
 }  // namespace fluidbed::scene

@@ -9,7 +9,8 @@
 //     A. every candidate: separation, contact test and a branch-free append to the block's
 //        contact list; the per-candidate `touching` flag says whether the history may be
 //        non-zero, so a contact that ended is zeroed without reading its history;
-//     (between A and B the lines of the block's contacts are prefetched)
+//     (between A and B the lines of the block's contacts are prefetched, and during A those of
+//     the particle `lead` rows ahead, which the rows reach as candidates later)
 //     B. every contact of the block: its inputs copied into the block in contact order
 //        (stage_block, scalar loads), then the contact law on those arrays, which GCC
 //        vectorises (contiguous loads, selects) when sqrt need not set errno;
@@ -83,6 +84,8 @@ struct PairForceInputs {
   HistoryReal* history = nullptr;            // history_size values per candidate (null: none)
   std::uint8_t* touching = nullptr;          // per candidate (blocked kernel with history)
   real dt = 0.0;                             // time step [s]
+  Index lead = 0;                            // rows ahead whose particle lines are requested (0: none)
+  Index prefetch_end = 0;                    // the prefetch requests particles below this
   const search::Domain* domain = nullptr;    // minimum image on periodic axes
   const ContactModel* model = nullptr;
 };
@@ -150,6 +153,7 @@ class PairForceKernel {
     real* __restrict force = force_out - 3 * base;  // index by particle
     real* __restrict torque = integrates_rotation ? torque_out - 3 * base : torque_out;
     const search::Domain& domain = *in.domain;
+    const Index lead = in.lead, prefetch_last = in.prefetch_end - 1;
     Index contacts = 0;
     Index i = i0;
     while (i < i1) {
@@ -174,6 +178,20 @@ class PairForceKernel {
         const real ri = radius[i];
         FLUIDBED_DEM_PREFETCH(v + 3 * i, 0);
         if constexpr (integrates_rotation) FLUIDBED_DEM_PREFETCH(w + 3 * i, 0);
+        if (lead > 0 && prefetch_last >= 0) {
+          // The lines of the particle `lead` rows ahead, first touched as a candidate j near
+          // the list's reach (DemEngine::Params::prefetch_ahead).
+          const Index ahead = i + lead < prefetch_last ? i + lead : prefetch_last;
+          FLUIDBED_DEM_PREFETCH(x + 3 * ahead, 0);
+          FLUIDBED_DEM_PREFETCH(v + 3 * ahead, 0);
+          FLUIDBED_DEM_PREFETCH(force + 3 * ahead, 1);
+          FLUIDBED_DEM_PREFETCH(radius + ahead, 0);
+          FLUIDBED_DEM_PREFETCH(in.mass + ahead, 0);
+          if constexpr (integrates_rotation) {
+            FLUIDBED_DEM_PREFETCH(w + 3 * ahead, 0);
+            FLUIDBED_DEM_PREFETCH(torque + 3 * ahead, 1);
+          }
+        }
         for (Index k = k_begin; k < k_end; ++k) {
           const std::int32_t j = nb[k];
           Vec3 d(x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2);

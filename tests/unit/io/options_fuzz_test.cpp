@@ -286,6 +286,8 @@ TEST_CASE("DemEngine Params validate accepts exactly its documented ranges under
       {"check_every_steps", [&](double v) { p.check_every_steps = int(std::clamp(v, -1e9, 1e9)); },
        [&] { return p.check_every_steps >= 0; }, true},
       {"threads", [&](double v) { p.threads = int(std::clamp(v, -1e9, 1e9)); }, [&] { return p.threads >= 0; }, true},
+      {"prefetch_ahead", [&](double v) { p.prefetch_ahead = Index(std::clamp(v, -1e15, 1e15)); },
+       [&] { return p.prefetch_ahead >= -1; }, true},
       {"dt_guard.max_rayleigh_fraction", [&](double v) { p.dt_guard.max_rayleigh_fraction = v; },
        [&] { return std::isfinite(p.dt_guard.max_rayleigh_fraction) && p.dt_guard.max_rayleigh_fraction > 0.0 &&
                     p.dt_guard.max_rayleigh_fraction <= 1.0; }},
@@ -296,7 +298,7 @@ TEST_CASE("DemEngine Params validate accepts exactly its documented ranges under
   for (int a = 0; a < 3; ++a)
     fields.push_back({"gravity", [&p, a](double v) { p.gravity[a] = v; }, [&p] { return p.gravity.allFinite(); }});
   fuzz_struct("DemEngine::Params", rng, 4000, [&] { p = Params{}; }, fields,
-              {3.25e-7, 3e-6, 50.0, 10, 200, 2, 0.3, 0.5, 10.0, 9.81, 9.81, 9.81}, [&] { p.validate(); });
+              {3.25e-7, 3e-6, 50.0, 10, 200, 2, -1, 0.3, 0.5, 10.0, 9.81, 9.81, 9.81}, [&] { p.validate(); });
 }
 
 TEST_CASE("GasSolver and CoupledScene Params validate accept exactly their documented ranges under fuzzing",

@@ -24,7 +24,7 @@ namespace {
 template <class Recipe>
 struct Run {
   Matrix3X position, velocity, angular_velocity;
-  Index contacts = 0, rebuilds = 0, seam_rows = 0;
+  Index contacts = 0, rebuilds = 0, seam_rows = 0, prefetch_ahead = 0;
   int chunks = 0;
   bool seams_disjoint = true;
 };
@@ -45,14 +45,21 @@ particles::ParticleStore shuffled(const particles::ParticleStore& p, std::uint64
   return q;
 }
 
-// count particles; unsorted: shuffled and never re-sorted.
 template <class Recipe>
-Run<Recipe> run(int threads, Index count = 4000, bool unsorted = false) {
+bool same_state(const Run<Recipe>& a, const Run<Recipe>& b) {
+  return (a.position.array() == b.position.array()).all() && (a.velocity.array() == b.velocity.array()).all() &&
+         (a.angular_velocity.array() == b.angular_velocity.array()).all();
+}
+
+// count particles; unsorted: shuffled and never re-sorted; prefetch: Params::prefetch_ahead.
+template <class Recipe>
+Run<Recipe> run(int threads, Index count = 4000, bool unsorted = false, Index prefetch = -1) {
   test::JammedBlock block = test::jammed_block(count, 2e-6 * real(count), 7);
   typename scene::DemEngine<Recipe>::Params params;
   params.threads = threads;
   params.skin = 3e-6;  // rebuild (and every 2nd time reorder) often, so partitions are redone
   params.sort_every_rebuilds = unsorted ? 0 : 2;
+  params.prefetch_ahead = prefetch;
   if (unsorted) block.particles = shuffled(block.particles, 13);
   scene::DemEngine<Recipe> engine(block.particles, block.materials, block.domain, params);
   for (int n = 0; n < 80; ++n) engine.step();
@@ -72,6 +79,7 @@ Run<Recipe> run(int threads, Index count = 4000, bool unsorted = false) {
   out.chunks = engine.force_chunks();
   out.seam_rows = engine.seam_rows();
   out.seams_disjoint = engine.pair_partition().seams_disjoint;
+  out.prefetch_ahead = engine.prefetch_ahead();
   return out;
 }
 
@@ -114,4 +122,22 @@ TEST_CASE("threaded pair loop on an unsorted bed: seams in one pass, still equal
   // 3 chunks (6000 particles, >= 2000 each) on a shuffled bed that is never re-sorted: the seams'
   // windows overlap, so they run one after another (the single-thread path of the seam pass).
   check_threads<scene::PaperDemRecipe>(3, 6000, true);
+}
+
+TEST_CASE("the pair kernel's lookahead prefetch changes no value", "[scene][threads]") {
+  // Params::prefetch_ahead only requests cache lines: off, the list's reach (-1), a short and a
+  // past-the-end distance (clipped to the rows' write window) must give the same bits, on one
+  // thread and on two (where the window is the chunk's own particles).
+  for (int threads : {1, 2}) {
+    const auto none = run<scene::PaperDemRecipe>(threads, 4000, false, 0);
+    const auto reach = run<scene::PaperDemRecipe>(threads, 4000, false, -1);
+    CHECK(none.prefetch_ahead == 0);
+    // Cell-sorted, a row's partners lie within a few cell layers ahead: well inside the bed.
+    CHECK(reach.prefetch_ahead > 16);
+    CHECK(reach.prefetch_ahead < 4000);
+    CHECK(same_state(none, reach));
+    CHECK(same_state(none, run<scene::PaperDemRecipe>(threads, 4000, false, 3)));
+    CHECK(same_state(none, run<scene::PaperDemRecipe>(threads, 4000, false, 1000000)));
+  }
+  CHECK_THROWS_WITH(run<scene::PaperDemRecipe>(1, 4000, false, -2), Catch::Contains("prefetch_ahead"));
 }
