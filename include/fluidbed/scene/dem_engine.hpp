@@ -118,8 +118,8 @@ class DemEngine {
     // 107,800 particles about 170 instead of 10 ms per rebuild; docs/performance.md).
     bool return_memory_on_rebuild = false;
     // How far ahead of its current row the blocked pair kernel requests the particles' lines
-    // (x, v, w, R, m, F, T), in particles: -1 the list's reach (the largest j - i of a
-    // candidate, plus a margin), 0 none, k > 0 that many. A particle's lines are first touched
+    // (x, v, w, R, m, F, T), in particles: -1 the list's reach (the 99th percentile of the
+    // rows' largest j - i, plus a margin), 0 none, k > 0 that many. A particle's lines are first touched
     // as a candidate j at the reach; once the bed outgrows the cache those misses went unhidden
     // (docs/performance.md, "Session 11"). The same values either way.
     Index prefetch_ahead = -1;

@@ -100,9 +100,7 @@ void check_threads(int threads = 2, Index count = 4000, bool unsorted = false) {
   }
 #endif
   // Bit-identical for a fixed thread count: exact equality, no tolerance.
-  CHECK((two.position.array() == two_again.position.array()).all());
-  CHECK((two.velocity.array() == two_again.velocity.array()).all());
-  CHECK((two.angular_velocity.array() == two_again.angular_velocity.array()).all());
+  CHECK(same_state(two, two_again));
   // Against the serial run only the association of each particle's force sum differs (a few
   // ulp per step, amplified by the chaotic contact network over 80 steps): velocities agree
   // to 1e-6 of their norm, far below the 0.05 m/s they change by. A lost or doubled chunk
