@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fluidbed::fluid {
 
@@ -36,10 +37,15 @@ struct Minmod {
 
 struct VanLeer {
   static constexpr const char* name = "van Leer";
+  // 2 b f / (b + f) where b f > 0, else 0, in arithmetic only so the face loop vectorises (GCC
+  // keeps a guarded division, or a max() feeding one, as control flow under -ftrapping-math).
+  // With p = b f rounded once, p + |p| is exactly 2p or 0. Where p > 0, |b + f| >= sqrt(|p|) is far
+  // above the smallest normal number, so the floor never acts and the value is the textbook one
+  // to the bit; elsewhere it is 0 / (+-floor). A NaN stays NaN (the state checks catch it).
   real operator()(real backward, real forward) const {
-    const real product = backward * forward;
-    // product > 0 implies backward + forward != 0.
-    return product > 0.0 ? 2.0 * product / (backward + forward) : real(0.0);
+    const real product = backward * forward, sum = backward + forward;
+    const real denominator = std::copysign(std::max(std::abs(sum), std::numeric_limits<real>::min()), sum);
+    return (product + std::abs(product)) / denominator;
   }
 };
 

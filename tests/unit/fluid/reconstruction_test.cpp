@@ -50,3 +50,23 @@ TEST_CASE("stability limits are ordered as the linear analysis says", "[fluid][r
   CHECK(Muscl<VanLeer>::ssp_rk3_cfl_limit > Muscl<VanLeer>::ab3_cfl_limit);
   CHECK(FirstOrder::ssp_rk3_cfl_limit > FirstOrder::ab3_cfl_limit);
 }
+
+TEST_CASE("the branch-free van Leer slope equals the textbook 2 b f / (b + f) to the bit", "[fluid][reconstruction]") {
+  // VanLeer is written without a branch so the face loop vectorises; for b, f of one sign its
+  // numerator and denominator are exactly 2 b f and |b + f|, so the value must be identical (not
+  // merely close) to the guarded formula, over many magnitudes, and 0 at extrema and zeros.
+  const auto textbook = [](double b, double f) { return b * f > 0.0 ? 2.0 * b * f / (b + f) : 0.0; };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  int differing = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const double b = std::ldexp(mantissa(rng), exponent(rng) / 2), f = std::ldexp(mantissa(rng), exponent(rng) / 2);
+    differing += VanLeer{}(b, f) != textbook(b, f);
+  }
+  CHECK(differing == 0);
+  CHECK(VanLeer{}(0.0, 0.0) == 0.0);
+  CHECK(VanLeer{}(0.0, 2.0) == 0.0);
+  CHECK(VanLeer{}(-1.0, 0.0) == 0.0);
+  CHECK(std::isnan(VanLeer{}(std::nan(""), 1.0)));  // a NaN is not hidden as a zero slope
+}
