@@ -209,12 +209,13 @@ struct ExactOverlap {
   }
 
   void build_one(const fluid::Grid& g, const Vec3& x, real R, Index p, Scratch& sc, TransferWeights& out) const {
-    detail::AxisSpan span[3];
+    // Initialised from axis_span directly: a default-constructed array was zeroed first with a
+    // `rep stos` whose start-up cost was 12 % of this function's time (perf, case-1 bed).
+    const detail::AxisSpan span[3] = {detail::axis_span(g, 0, x[0], R, params.cut_single_cell_axes, p),
+                                      detail::axis_span(g, 1, x[1], R, params.cut_single_cell_axes, p),
+                                      detail::axis_span(g, 2, x[2], R, params.cut_single_cell_axes, p)};
     bool inside = true;
-    for (int a = 0; a < 3; ++a) {
-      span[a] = detail::axis_span(g, a, x[a], R, params.cut_single_cell_axes, p);
-      inside = inside && span[a].first == span[a].last;
-    }
+    for (int a = 0; a < 3; ++a) inside = inside && span[a].first == span[a].last;
     if (inside && params.inside_one_cell_shortcut) {
       out.push(g.linear(detail::wrapped(g, 0, span[0].first), detail::wrapped(g, 1, span[1].first),
                         detail::wrapped(g, 2, span[2].first)),
