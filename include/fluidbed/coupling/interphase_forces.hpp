@@ -27,6 +27,7 @@
 #include <fluidbed/voidage/transfer_weights.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <string>
 
@@ -87,10 +88,14 @@ class InterphaseForces {
 
   // Adds the drag and pressure-gradient forces to particle_force (3 x N, N particles) and the
   // drag reaction to cell_force_density (3 x C, C cells); both must be sized and are not zeroed.
-  // The gather and the drag law run particle by particle on up to `threads` OpenMP threads; the
-  // reaction is scattered to the cells afterwards, each cell's sum in particle order
-  // (coupling/reaction_scatter.hpp, which indexes the weights by cell here), so every sum, and
-  // the result, is the same bit for bit whatever the thread count. `same_weights`: the caller
+  // Three passes over the particles on up to `threads` OpenMP threads: eps_p and Re_p from the
+  // gather; the drag law, K_p = 3 pi mu d eps_p F(eps_p, Re_p); then apply_held()'s pass with
+  // those K_p. The law has its own loop because its log and exps are calls, each a long chain
+  // of dependent operations: inside the gather's loop they left no independent work to overlap
+  // (2 threads, case 1: the one loop took 5.1 ms). The reaction is scattered to the cells
+  // afterwards, each cell's sum in particle order (coupling/reaction_scatter.hpp, which indexes
+  // the weights by cell here), so every sum, and the result, is the same bit for bit whatever
+  // the thread count, and the same as apply_held() with these K_p. `same_weights`: the caller
   // vouches that the weights are unchanged since the last call (e.g. CoupledScene between two
   // voidage updates), so their cell index is kept; by default it is made again.
   void apply(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
@@ -99,41 +104,52 @@ class InterphaseForces {
     check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density);
     const Index n = weights.particle_count();
     if (parts) parts->resize(n);
-    const ArrayX& eps_c = *gas.voidage;
-    const ArrayX& rho_c = *gas.density;
-    const Matrix3X& u_c = *gas.velocity;
-    const Matrix3X& grad_p_c = *gas.pressure_gradient;
+    const Index* __restrict offset = weights.offsets.data();
+    const Index* __restrict cell = weights.cells.data();
+    const real* __restrict weight = weights.weights.data();
+    const real* __restrict eps_c = gas.voidage->data();
+    const real* __restrict rho_c = gas.density->data();
+    const real* __restrict u_c = gas.velocity->data();
+    const real* __restrict v = particle_velocity.data();
+    const real* __restrict r = radius.data();
     const real mu = gas.viscosity;
-    const real inv_cell_volume = 1.0 / gas.cell_volume;
-    drag_.resize(3, n);
+    voidage_.resize(n);
+    reynolds_.resize(n);
     coefficient_.resize(n);
-    Index failed = n;
-    std::exception_ptr failure;
+    real* __restrict eps_p = voidage_.data();
+    real* __restrict re_p = reynolds_.data();
     const bool parallel = threads > 1 && n >= parallel_threshold;
     (void)parallel;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
 #endif
     for (Index p = 0; p < n; ++p) {
-      const Index k0 = weights.begin(p), k1 = weights.end(p);
-      real solids = 0.0, rho = 0.0;
-      Vec3 u = Vec3::Zero(), grad_p = Vec3::Zero();
-      for (Index k = k0; k < k1; ++k) {
-        const Index c = weights.cell(k);
-        const real w = weights.weight(k);
-        solids += w * (1.0 - eps_c(c));
-        rho += w * rho_c(c);
-        u += w * u_c.col(c);
-        grad_p += w * grad_p_c.col(c);
+      real solids = 0, rho = 0, ux = 0, uy = 0, uz = 0;
+      for (Index k = offset[p]; k < offset[p + 1]; ++k) {
+        const Index c = cell[k];
+        const real w = weight[k];
+        solids += w * (1.0 - eps_c[c]);
+        rho += w * rho_c[c];
+        ux += w * u_c[3 * c];
+        uy += w * u_c[3 * c + 1];
+        uz += w * u_c[3 * c + 2];
       }
+      const real sx = ux - v[3 * p], sy = uy - v[3 * p + 1], sz = uz - v[3 * p + 2];
       const real eps = 1.0 - solids;
-      const real d = 2.0 * radius(p);
-      const real volume = (pi / 6.0) * d * d * d;
-      const Vec3 slip = u - particle_velocity.col(p);
-      const real re = drag::superficial_reynolds(rho, d, eps, slip.norm(), mu);
+      eps_p[p] = eps;
+      re_p[p] = drag::superficial_reynolds(rho, 2.0 * r[p], eps, std::sqrt(sx * sx + sy * sy + sz * sz), mu);
+      if (parts) parts->gas_velocity.col(p) = Vec3(ux, uy, uz);
+    }
+    Index failed = n;
+    std::exception_ptr failure;
+    real* __restrict coefficient = coefficient_.data();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+#endif
+    for (Index p = 0; p < n; ++p) {
       real normalized = 0.0;
       try {  // an exception must not leave an OpenMP region: the first particle's is rethrown below
-        normalized = law_.normalized_drag(eps, re);
+        normalized = law_.normalized_drag(eps_p[p], re_p[p]);
       } catch (...) {
 #ifdef _OPENMP
 #pragma omp critical(fluidbed_interphase_failure)
@@ -143,24 +159,24 @@ class InterphaseForces {
           failure = std::current_exception();
         }
       }
-      const real coefficient = 3.0 * pi * mu * d * eps * normalized;
-      const Vec3 f_drag = coefficient * slip;
-      const Vec3 f_pressure = -volume * grad_p;
-      particle_force.col(p) += f_drag + f_pressure;
-      drag_.col(p) = f_drag;
-      coefficient_(p) = coefficient;
-      if (parts) {
-        parts->drag.col(p) = f_drag;
-        parts->pressure_gradient.col(p) = f_pressure;
-        parts->voidage(p) = eps;
-        parts->reynolds(p) = re;
-        parts->drag_coefficient(p) = coefficient;
-        parts->gas_velocity.col(p) = u;
-      }
+      coefficient[p] = 3.0 * pi * mu * (2.0 * r[p]) * eps_p[p] * normalized;
     }
     if (failure) std::rethrow_exception(failure);
-    if (!same_weights || !scatter_.indexes(weights, gas.cell_count())) scatter_.index(weights, gas.cell_count());
-    scatter_.scatter(drag_.data(), inv_cell_volume, cell_force_density.data(), parallel ? threads : 1);
+    held_forces(weights, gas, particle_velocity, radius, particle_force, parallel ? threads : 1);
+    if (parts) {
+      parts->voidage = voidage_;
+      parts->reynolds = reynolds_;
+      parts->drag_coefficient = coefficient_;
+      parts->drag = drag_;
+      for (Index p = 0; p < n; ++p) {  // held_forces()'s f_pressure again (diagnostics only)
+        Vec3 grad_p = Vec3::Zero();
+        for (Index k = weights.begin(p); k < weights.end(p); ++k) grad_p += weights.weight(k) * gas.pressure_gradient->col(weights.cell(k));
+        const real d = 2.0 * radius(p);
+        parts->pressure_gradient.col(p) = -((pi / 6.0) * d * d * d) * grad_p;
+      }
+    }
+    if (!same_weights || !scatter_.indexes(weights, gas.cell_count())) scatter_.index(weights, gas.cell_count(), parallel ? threads : 1);
+    scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), parallel ? threads : 1);
   }
 
   // The same forces with the drag coefficients K_p = 3 pi mu d eps_p F(eps_p, Re_p) of the last
@@ -181,10 +197,33 @@ class InterphaseForces {
     // changes them calls weights_changed()): their cells are not scanned again every step.
     const bool indexed = scatter_.indexes(weights, gas.cell_count());
     check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density, !indexed);
+    const int team = threads > 1 && n >= parallel_threshold ? threads : 1;
+    held_forces(weights, gas, particle_velocity, radius, particle_force, team);
+    if (!indexed) scatter_.index(weights, gas.cell_count(), team);
+    scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), team);
+  }
+
+  // The weights were changed in place since the last apply() (CoupledScene::update_voidage):
+  // apply(same_weights) and apply_held() index them again.
+  void weights_changed() const { scatter_.forget(); }
+
+  // K_p of the last apply() [kg s^-1], for checkpoints; set_held_coefficients restores them.
+  const ArrayX& held_coefficients() const { return coefficient_; }
+  void set_held_coefficients(const ArrayX& k) const { coefficient_ = k; }
+
+  // Fewer particles than this: one thread (the team's start costs more than it saves).
+  static constexpr Index parallel_threshold = 4000;
+
+ private:
+  // f_drag = K_p (u_p - v_p) and f_pressure = -V_p grad p_p from the gather, added to
+  // particle_force as one sum; f_drag kept in drag_ for the reaction. Raw pointers, the written
+  // ones __restrict, and the sums in named scalars: through the Eigen objects the data pointers
+  // were reloaded after every store (0.93 -> 0.81 ms at 109,000 particles,
+  // bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
+  void held_forces(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
+                   const ArrayX& radius, Matrix3X& particle_force, int team) const {
+    const Index n = weights.particle_count();
     drag_.resize(3, n);
-    // Raw pointers, the written ones __restrict, and the sums in named scalars: through the
-    // Eigen objects the data pointers were reloaded after every store (0.93 -> 0.81 ms at
-    // 109,000 particles, bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
     const Index* __restrict offset = weights.offsets.data();
     const Index* __restrict cell = weights.cells.data();
     const real* __restrict weight = weights.weights.data();
@@ -195,10 +234,9 @@ class InterphaseForces {
     const real* __restrict coefficient = coefficient_.data();
     real* __restrict force = particle_force.data();
     real* __restrict drag = drag_.data();
-    const bool parallel = threads > 1 && n >= parallel_threshold;
-    (void)parallel;
+    (void)team;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
 #endif
     for (Index p = 0; p < n; ++p) {
       real ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0;  // u and grad p at the particle
@@ -216,7 +254,6 @@ class InterphaseForces {
       const real d = 2.0 * r[p];
       const real volume = (pi / 6.0) * d * d * d;
       const real* vp = v + 3 * p;
-      // f_drag = K (u - v), f_pressure = -V grad p: apply()'s expressions (to FMA contraction).
       const real fx = coefficient[p] * (ux - vp[0]), fy = coefficient[p] * (uy - vp[1]), fz = coefficient[p] * (uz - vp[2]);
       force[3 * p] += fx + -volume * gx;
       force[3 * p + 1] += fy + -volume * gy;
@@ -225,22 +262,8 @@ class InterphaseForces {
       drag[3 * p + 1] = fy;
       drag[3 * p + 2] = fz;
     }
-    if (!indexed) scatter_.index(weights, gas.cell_count());
-    scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), parallel ? threads : 1);
   }
 
-  // The weights were changed in place since the last apply() (CoupledScene::update_voidage):
-  // apply(same_weights) and apply_held() index them again.
-  void weights_changed() const { scatter_.forget(); }
-
-  // K_p of the last apply() [kg s^-1], for checkpoints; set_held_coefficients restores them.
-  const ArrayX& held_coefficients() const { return coefficient_; }
-  void set_held_coefficients(const ArrayX& k) const { coefficient_ = k; }
-
-  // Fewer particles than this: one thread (the team's start costs more than it saves).
-  static constexpr Index parallel_threshold = 4000;
-
- private:
   static void check_inputs(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
                            const ArrayX& radius, const Matrix3X& particle_force, const Matrix3X& cell_force_density,
                            bool check_cells = true) {
@@ -272,6 +295,7 @@ class InterphaseForces {
   DragLaw law_{};
   mutable Matrix3X drag_;        // f_drag per particle between the parallel pass and the scatter (scratch)
   mutable ArrayX coefficient_;   // K_p of the last apply(), for apply_held()
+  mutable ArrayX voidage_, reynolds_;  // eps_p and Re_p between apply()'s passes (scratch)
   mutable ReactionScatter scatter_;  // the weights of the last apply(), indexed by cell
 };
 

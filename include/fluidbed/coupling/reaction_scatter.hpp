@@ -13,31 +13,82 @@
 #include <fluidbed/core/types.hpp>
 #include <fluidbed/voidage/transfer_weights.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace fluidbed::coupling {
 
 class ReactionScatter {
  public:
-  // Indexes `weights` (particle-major) by cell; `cells` is the grid's cell count.
-  void index(const voidage::TransferWeights& weights, Index cells) {
+  // Indexes `weights` (particle-major) by cell; `cells` is the grid's cell count. A parallel
+  // counting sort: each of `threads` threads counts, then places, the entries of its run of
+  // particles, after those of the runs before it in every cell, so each cell's entries are in
+  // particle order and the index is the same for any thread count (2 threads, case 1: 2.2 ms serial).
+  void index(const voidage::TransferWeights& weights, Index cells, int threads = 1) {
     const Index n = weights.particle_count();
     if (n > 2147483647)
       throw InvalidParameter("ReactionScatter particle count", static_cast<double>(n), "below 2^31 (32-bit entries)");
     const std::size_t entries = weights.cells.size();
-    offsets_.assign(static_cast<std::size_t>(cells + 1), 0);
-    for (const Index c : weights.cells) ++offsets_[static_cast<std::size_t>(c + 1)];
-    for (std::size_t c = 1; c < offsets_.size(); ++c) offsets_[c] += offsets_[c - 1];
+    const int team = threads > 1 && n >= 4000 ? threads : 1;
+    const auto columns = static_cast<std::size_t>(cells);
+    // count_[t * cells + c]: thread t's entries in cell c, then where they start.
+    count_.assign(static_cast<std::size_t>(team) * columns, 0);
+    if (n == 0) {
+      offsets_.assign(columns + 1, 0);
+      particle_.clear();
+      weight_.clear();
+      source_ = &weights;
+      particles_ = 0;
+      entries_ = 0;
+      return;
+    }
     particle_.resize(entries);
     weight_.resize(entries);
-    std::vector<Index> next(offsets_.begin(), offsets_.end() - 1);
-    for (Index p = 0; p < n; ++p)  // in particle order, so each cell's entries are too
-      for (Index k = weights.begin(p); k < weights.end(p); ++k) {
-        const auto at = static_cast<std::size_t>(next[static_cast<std::size_t>(weights.cell(k))]++);
-        particle_[at] = static_cast<std::int32_t>(p);
-        weight_[at] = weights.weight(k);
-      }
+    const Index* offset = weights.offsets.data();
+    const Index* cell = weights.cells.data();
+    const real* weight = weights.weights.data();
+#ifdef _OPENMP
+#pragma omp parallel num_threads(team) if (team > 1)
+#endif
+    {
+#ifdef _OPENMP
+      const int t = team > 1 ? omp_get_thread_num() : 0;
+#else
+      const int t = 0;
+#endif
+      Index* mine = count_.data() + static_cast<std::size_t>(t) * columns;
+      const Index p0 = n * t / team, p1 = n * (t + 1) / team;
+      for (Index k = offset[p0]; k < offset[p1]; ++k) ++mine[cell[k]];
+#ifdef _OPENMP
+#pragma omp barrier
+#pragma omp single
+#endif
+      {
+        offsets_.assign(columns + 1, 0);
+        Index at = 0;
+        for (std::size_t c = 0; c < columns; ++c) {
+          offsets_[c] = at;
+          for (int u = 0; u < team; ++u) {
+            Index& slot = count_[static_cast<std::size_t>(u) * columns + c];
+            const Index here = slot;
+            slot = at;
+            at += here;
+          }
+        }
+        offsets_[columns] = at;
+      }  // implicit barrier
+      for (Index p = p0; p < p1; ++p)
+        for (Index k = offset[p]; k < offset[p + 1]; ++k) {
+          const auto to = static_cast<std::size_t>(mine[cell[k]]++);
+          particle_[to] = static_cast<std::int32_t>(p);
+          weight_[to] = weight[k];
+        }
+    }
     source_ = &weights;
     particles_ = n;
     entries_ = entries;
@@ -51,17 +102,34 @@ class ReactionScatter {
   }
 
   // cell_force_density(:, c) -= (w / V_cell) drag(:, p) over the entries of each cell; `drag` is
-  // 3 x N (column p: particle p), `out` 3 x cells.
+  // 3 x N (column p: particle p), `out` 3 x cells. Each thread takes a run of cells holding an
+  // equal share of the entries, not of the cells: a bed fills the lower cells and leaves the
+  // freeboard's empty, so equal cell counts gave one thread all the work (2 threads, case 1:
+  // 0.54 ms, as slow as one thread's 0.60).
   void scatter(const real* drag, real inv_cell_volume, real* out, int threads) const {
     const Index cells = static_cast<Index>(offsets_.size()) - 1;
+    const int team = threads > 1 && cells >= 64 ? threads : 1;
+    (void)team;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(team) if (team > 1)
+#endif
+    for (int t = 0; t < team; ++t) scatter_cells(first_cell(t, team), first_cell(t + 1, team), drag, inv_cell_volume, out);
+  }
+
+ private:
+  // The first cell of thread t's run: the cell holding entry t E / team (E entries in all).
+  Index first_cell(int t, int team) const {
+    const Index cells = static_cast<Index>(offsets_.size()) - 1;
+    if (t == 0) return 0;
+    if (t == team) return cells;
+    const Index target = static_cast<Index>(entries_) * t / team;
+    return static_cast<Index>(std::upper_bound(offsets_.begin(), offsets_.end() - 1, target) - offsets_.begin()) - 1;
+  }
+  void scatter_cells(Index c0, Index c1, const real* drag, real inv_cell_volume, real* out) const {
     const Index* offset = offsets_.data();
     const std::int32_t* particle = particle_.data();
     const real* weight = weight_.data();
-    (void)threads;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && cells >= 64)
-#endif
-    for (Index c = 0; c < cells; ++c) {
+    for (Index c = c0; c < c1; ++c) {
       real x = out[3 * c], y = out[3 * c + 1], z = out[3 * c + 2];
       for (Index e = offset[c]; e < offset[c + 1]; ++e) {
         const real share = weight[e] * inv_cell_volume;
@@ -76,8 +144,8 @@ class ReactionScatter {
     }
   }
 
- private:
   std::vector<Index> offsets_;          // cell c: entries [offsets_[c], offsets_[c + 1])
+  std::vector<Index> count_;            // index(): per thread and cell, counts then write positions
   std::vector<std::int32_t> particle_;  // the entry's particle
   std::vector<real> weight_;            // its weight w_pc
   const voidage::TransferWeights* source_ = nullptr;

@@ -232,39 +232,54 @@ TEST_CASE("interphase forces: held drag coefficients", "[coupling]") {
 }
 
 // The reaction scattered cell by cell (coupling/reaction_scatter.hpp) performs, per cell, the
-// particle-major loop's operations in the same order: equal bits, on 1 and 2 threads.
+// particle-major loop's operations in the same order: equal bits, whatever the threads of the
+// index (a parallel counting sort) and of the scatter (runs of cells cut by entry count). Two
+// layouts: entries over all cells, and a bed's, all in the lowest fifth of the cells (the rest
+// empty, which an equal split of the cells would give to one thread).
 TEST_CASE("interphase forces: the cell-major reaction scatter gives the particle-major bits", "[coupling]") {
-  const Index n = 5000, cells = 150;
-  std::mt19937_64 rng(31);
-  std::uniform_int_distribution<Index> cell(0, cells - 1), count(1, 3);
-  std::uniform_real_distribution<double> u01(0, 1), sym(-1, 1);
-  voidage::TransferWeights w;
-  w.clear(n);
-  for (Index p = 0; p < n; ++p) {
-    for (Index k = count(rng); k > 0; --k) w.push(cell(rng), u01(rng));
-    w.close_particle();
-  }
-  Matrix3X drag(3, n), start(3, cells);
-  for (Index p = 0; p < n; ++p) drag.col(p) = Vec3(sym(rng), sym(rng), sym(rng)) * 1e-6;
-  for (Index c = 0; c < cells; ++c) start.col(c) = Vec3(sym(rng), sym(rng), sym(rng));
-  const real inv_volume = 1.0 / 1.35e-10;
-  Matrix3X reference = start;
-  for (Index p = 0; p < n; ++p)
-    for (Index k = w.begin(p); k < w.end(p); ++k) {
-      const real share = w.weight(k) * inv_volume;
-      for (int a = 0; a < 3; ++a) reference(a, w.cell(k)) -= share * drag(a, p);
+  const Index n = 5000, cells = 150;  // n above the index's one-thread threshold (4000)
+  for (const Index used_cells : {cells, cells / 5}) {
+    std::mt19937_64 rng(31);
+    std::uniform_int_distribution<Index> cell(0, used_cells - 1), count(1, 3);
+    std::uniform_real_distribution<double> u01(0, 1), sym(-1, 1);
+    voidage::TransferWeights w;
+    w.clear(n);
+    for (Index p = 0; p < n; ++p) {
+      for (Index k = count(rng); k > 0; --k) w.push(cell(rng), u01(rng));
+      w.close_particle();
     }
-  ReactionScatter scatter;
-  scatter.index(w, cells);
-  REQUIRE(scatter.indexes(w, cells));
-  for (int threads : {1, 2}) {
-    Matrix3X out = start;
-    scatter.scatter(drag.data(), inv_volume, out.data(), threads);
-    INFO("threads " << threads);
-    CHECK(out == reference);
+    Matrix3X drag(3, n), start(3, cells);
+    for (Index p = 0; p < n; ++p) drag.col(p) = Vec3(sym(rng), sym(rng), sym(rng)) * 1e-6;
+    for (Index c = 0; c < cells; ++c) start.col(c) = Vec3(sym(rng), sym(rng), sym(rng));
+    const real inv_volume = 1.0 / 1.35e-10;
+    Matrix3X reference = start;
+    for (Index p = 0; p < n; ++p)
+      for (Index k = w.begin(p); k < w.end(p); ++k) {
+        const real share = w.weight(k) * inv_volume;
+        for (int a = 0; a < 3; ++a) reference(a, w.cell(k)) -= share * drag(a, p);
+      }
+    for (int index_threads : {1, 2, 3}) {
+      ReactionScatter scatter;
+      scatter.index(w, cells, index_threads);
+      REQUIRE(scatter.indexes(w, cells));
+      for (int threads : {1, 2, 3}) {
+        Matrix3X out = start;
+        scatter.scatter(drag.data(), inv_volume, out.data(), threads);
+        INFO("cells used " << used_cells << ", index threads " << index_threads << ", scatter threads " << threads);
+        CHECK(out == reference);
+      }
+      scatter.forget();
+      CHECK_FALSE(scatter.indexes(w, cells));
+    }
   }
-  scatter.forget();
-  CHECK_FALSE(scatter.indexes(w, cells));
+  // No particles: an empty index, and a scatter that leaves the cells as they were.
+  voidage::TransferWeights none;
+  none.clear(0);
+  ReactionScatter scatter;
+  scatter.index(none, cells, 2);
+  Matrix3X out = Matrix3X::Ones(3, cells);
+  scatter.scatter(nullptr, 1.0, out.data(), 2);
+  CHECK(out == Matrix3X::Ones(3, cells));
 }
 
 // Weights changed in place (same object, same sizes) and announced with weights_changed(): the
