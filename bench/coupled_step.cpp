@@ -1,10 +1,12 @@
 // The coupled CFD-DEM step at the paper's case-1 size (107,800 particles, 12 x 208 cells of
 // 0.45 x 0.6 x 1.25 mm, Beetstra drag, exact-overlap voidage, inlet at 1.1 U_mf), broken down
-// into its parts with CoupledScene's optional CPU timer: DEM pre-force phase (with and without a
+// into its parts with CoupledScene's optional timer (wall time; --wall_parts 0: process CPU time,
+// std::clock, all threads): DEM pre-force phase (with and without a
 // neighbour-list rebuild), voidage weights, gas rates at t_n, contacts, drag + pressure forces,
 // gas sub-steps, particle integration; and the same particles DEM-only for the coupled/DEM ratio,
 // the two timed in alternating blocks of steps (--block) so that both see the VM's drift.
-// CPU time is process CPU time (std::clock, all threads): the machine is shared and loaded.
+// The stacked bed below is still settling and rebuilds its lists every few steps, which inflates
+// the DEM step; the parts also give the ratio without rebuilds and at a chosen rebuild interval.
 // The bed is cached in --state (read if present). Without one it is built: --input stacks
 // copies of a smaller settled bed (e.g. the 10^4 bed of docs/performance.md) upwards until
 // --particles are placed (a gap of one diameter between copies: the first steps settle them
@@ -114,6 +116,7 @@ int main(int argc, char** argv) {
   opt.add_int("drag_every", 1, "evaluate the drag law every k steps (between: drag coefficients held)", 1, 1000);
   opt.add_int("block", 20, "steps per timed block; DEM-only and coupled blocks alternate", 1);
   opt.add_int("rebuild_every", 50, "force a neighbour-list rebuild every k timed steps (0: only when needed)", 0);
+  opt.add_int("wall_parts", 1, "time the parts in wall time (1) or in process CPU time (0)", 0, 1);
   try {
     if (!opt.parse(argc, argv)) {
       std::printf("%s", opt.help().c_str());
@@ -172,6 +175,7 @@ int main(int argc, char** argv) {
       scene->step();
     }
     scene::CoupledStepTimes times;
+    times.wall_clock = opt.integer("wall_parts") != 0;
     scene->set_timer(&times);
     const Index rebuilds0 = scene->dem().list_rebuilds();
     const long long block = opt.integer("block");
@@ -222,21 +226,29 @@ int main(int argc, char** argv) {
     for (const Part& p : parts)
       std::printf("  %-34s %8.3f ms/step  %5.1f %%\n", p.name, p.seconds * ms, 100.0 * p.seconds / times.total());
     std::printf("  %-34s %8.3f ms per rebuild\n", "list rebuild (rebuild - plain step)", 1e3 * rebuild_cost);
-    std::printf("coupled %.3f ms/step CPU (timer sum %.3f; its DEM parts %.3f, coupling parts %.3f: ratio %.2f), "
+    std::printf("coupled %.3f ms/step CPU (the parts' %s time: sum %.3f; its DEM parts %.3f, coupling parts %.3f: ratio %.2f), "
                 "DEM only %.3f ms/step CPU, ratio %.2f\n",
-                1e3 * coupled, times.total() * ms, dem_part * ms, (times.total() - dem_part) * ms, times.total() / dem_part,
+                1e3 * coupled, times.wall_clock ? "wall" : "CPU", times.total() * ms, dem_part * ms, (times.total() - dem_part) * ms, times.total() / dem_part,
                 1e3 * dem_only, coupled / dem_only);
     std::printf("wall (%lld threads): coupled %.3f ms/step, DEM only %.3f ms/step, ratio %.2f\n", opt.integer("threads"),
                 1e3 * coupled_wall, 1e3 * dem_only_wall, coupled_wall / dem_only_wall);
+    // This bed rebuilds its lists every few steps (it is still settling), which inflates the DEM
+    // step; a calmer bed rebuilds far less often. The same parts give the ratio for any interval.
+    const double plain_dem = (plain_steps > 0 ? times.begin / double(plain_steps) : 0.0) + (times.contacts + times.finish) / double(steps);
+    const double coupling_part = (times.total() - dem_part) / double(steps);
+    auto ratio_at = [&](double every) { const double dem_step = plain_dem + (every > 0 ? rebuild_cost / every : 0.0); return (dem_step + coupling_part) / dem_step; };
+    std::printf("from the parts (%s): DEM step without a rebuild %.3f ms, coupling %.3f ms/step, rebuild %.3f ms: ratio %.2f without rebuilds, "
+                "%.2f with a rebuild every 50 steps, %.2f every 10\n", times.wall_clock ? "wall" : "CPU", 1e3 * plain_dem, 1e3 * coupling_part,
+                1e3 * rebuild_cost, ratio_at(0), ratio_at(50), ratio_at(10));
     std::printf("{\"bench\": \"coupled_step\", \"coupled_wall_ms_per_step\": %.4f, \"dem_only_wall_ms_per_step\": %.4f, \"particles\": %lld, \"cells\": %lld, \"gas_substeps\": %d, \"steps\": %lld, "
                 "\"rebuilds\": %lld, \"contacts_per_particle\": %.4f, \"coupled_cpu_ms_per_step\": %.4f, "
                 "\"dem_only_cpu_ms_per_step\": %.4f, \"ratio\": %.4f, \"ratio_to_own_dem_parts\": %.4f, \"pre_force_ms\": %.4f, \"pre_force_rebuild_ms\": %.4f, "
                 "\"rebuild_ms_each\": %.4f, \"voidage_ms\": %.4f, \"gas_rates_ms\": %.4f, \"contacts_ms\": %.4f, "
-                "\"interphase_forces_ms\": %.4f, \"gas_substeps_ms\": %.4f, \"integration_ms\": %.4f}\n",
+                "\"interphase_forces_ms\": %.4f, \"gas_substeps_ms\": %.4f, \"integration_ms\": %.4f, \"parts_clock\": \"%s\", \"ratio_without_rebuilds\": %.4f}\n",
                 1e3 * coupled_wall, 1e3 * dem_only_wall, (long long)n, (long long)(config.cells_x * config.cells_y),
                 scene->gas_substeps(), steps, (long long)rebuilds, contacts, 1e3 * coupled, 1e3 * dem_only, coupled / dem_only, times.total() / dem_part, times.begin * ms, times.begin_rebuild * ms,
                 1e3 * rebuild_cost, times.voidage * ms, times.gas_rates * ms, times.contacts * ms, times.interphase_forces * ms,
-                times.gas_advance * ms, times.finish * ms);
+                times.gas_advance * ms, times.finish * ms, times.wall_clock ? "wall" : "cpu", ratio_at(0));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_coupled_step: %s\n", e.what());

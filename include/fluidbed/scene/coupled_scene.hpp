@@ -13,7 +13,7 @@
 //      particles: AB3 advance  (t_{n+1})
 // Step 3 costs one extra gas-rate evaluation; the gas has ~10^3 cells against ~10^5 particles.
 // The recipe adds to a DEM recipe: `gas_solver`, `drag_law`, `voidage_scheme`.
-// set_timer() turns on a CPU-time breakdown of the step (bench/coupled_step.cpp).
+// set_timer() turns on a time breakdown of the step, CPU or wall (bench/coupled_step.cpp).
 // Tested in tests/physics/{pressure_partition,fluidization_curve,sound_wave_pipeline}_test.cpp.
 #pragma once
 
@@ -25,14 +25,18 @@
 #include <fluidbed/voidage/transfer_weights.hpp>
 #include <fluidbed/voidage/voidage_field.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <string>
 
 namespace fluidbed::scene {
 
-// Process CPU time [s] spent in each part of CoupledScene::step() (std::clock: all threads).
+// Time [s] spent in each part of CoupledScene::step(): process CPU time (std::clock, all threads)
+// by default, wall time with `wall_clock` (what a part costs a multi-threaded step: a serial part's
+// CPU and wall time are equal, a parallel part's CPU time is up to threads x its wall time).
 struct CoupledStepTimes {
+  bool wall_clock = false;         // the clock: process CPU time (false) or wall time (true)
   double begin = 0.0;              // integrator pre-force phase, forces := m g (no list rebuild)
   double begin_rebuild = 0.0;      // the same on steps that rebuilt the neighbour list
   double voidage = 0.0;            // transfer weights + eps (steps that update them)
@@ -45,7 +49,10 @@ struct CoupledStepTimes {
   double total() const {
     return begin + begin_rebuild + voidage + gas_rates + contacts + interphase_forces + gas_advance + finish;
   }
-  static double now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+  double now() const {
+    if (wall_clock) return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  }
 };
 
 template <class Recipe>
@@ -148,8 +155,9 @@ class CoupledScene {
     if (timer_) ++timer_->steps;
   }
 
-  // Optional CPU-time breakdown of step() (bench/coupled_step.cpp); null (the default) costs one
-  // pointer test per part. The caller owns the struct and zeroes it when it likes.
+  // Optional time breakdown of step() (CoupledStepTimes::wall_clock picks the clock;
+  // bench/coupled_step.cpp); null (the default) costs one pointer test per part. The caller owns
+  // the struct and zeroes it when it likes.
   void set_timer(CoupledStepTimes* timer) { timer_ = timer; }
   // The pressure gradient the particles saw in the last step [Pa m^-1]: the gas's, scaled by
   // (1 - eps_gas)/phi_particles in cells raised to the voidage floor.
@@ -300,10 +308,10 @@ class CoupledScene {
   struct StepClock {
     CoupledStepTimes* times;
     double last = 0.0;
-    explicit StepClock(CoupledStepTimes* t) : times(t), last(t ? CoupledStepTimes::now() : 0.0) {}
+    explicit StepClock(CoupledStepTimes* t) : times(t), last(t ? t->now() : 0.0) {}
     void lap(double CoupledStepTimes::*part) {
       if (!times) return;
-      const double t = CoupledStepTimes::now();
+      const double t = times->now();
       times->*part += t - last;
       last = t;
     }
