@@ -25,16 +25,20 @@ namespace fluidbed::coupling {
 
 class ReactionScatter {
  public:
+  // Fewer particles than this: index() runs on one thread (the team's start costs more).
+  static constexpr Index parallel_threshold = 4000;
+
   // Indexes `weights` (particle-major) by cell; `cells` is the grid's cell count. A parallel
   // counting sort: each of `threads` threads counts, then places, the entries of its run of
   // particles, after those of the runs before it in every cell, so each cell's entries are in
-  // particle order and the index is the same for any thread count (2 threads, case 1: 2.2 ms serial).
+  // particle order and the index is the same for any thread count (the serial sort took 2.2 ms
+  // per voidage update of case 1).
   void index(const voidage::TransferWeights& weights, Index cells, int threads = 1) {
     const Index n = weights.particle_count();
     if (n > 2147483647)
       throw InvalidParameter("ReactionScatter particle count", static_cast<double>(n), "below 2^31 (32-bit entries)");
     const std::size_t entries = weights.cells.size();
-    const int team = threads > 1 && n >= 4000 ? threads : 1;
+    const int team = threads > 1 && n >= parallel_threshold ? threads : 1;
     const auto columns = static_cast<std::size_t>(cells);
     // count_[t * cells + c]: thread t's entries in cell c, then where they start.
     count_.assign(static_cast<std::size_t>(team) * columns, 0);

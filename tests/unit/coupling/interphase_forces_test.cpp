@@ -237,7 +237,7 @@ TEST_CASE("interphase forces: held drag coefficients", "[coupling]") {
 // layouts: entries over all cells, and a bed's, all in the lowest fifth of the cells (the rest
 // empty, which an equal split of the cells would give to one thread).
 TEST_CASE("interphase forces: the cell-major reaction scatter gives the particle-major bits", "[coupling]") {
-  const Index n = 5000, cells = 150;  // n above the index's one-thread threshold (4000)
+  const Index n = ReactionScatter::parallel_threshold + 1000, cells = 150;  // the index runs on threads
   for (const Index used_cells : {cells, cells / 5}) {
     std::mt19937_64 rng(31);
     std::uniform_int_distribution<Index> cell(0, used_cells - 1), count(1, 3);
