@@ -109,7 +109,9 @@ void check_coupled_restart(int drag_every) {
   auto first = setup.make(setup.initial);
   for (int s = 0; s < n_steps; ++s) first->step();
   REQUIRE(first->gas_substeps() >= 1);
-  const std::string path = scratch("coupled.bin");
+  // One file per drag_every: ctest runs the test cases as parallel processes, and a shared name
+  // let one case read the other's half-written checkpoint (a sanitize run failed so).
+  const std::string path = scratch("coupled_drag" + std::to_string(drag_every) + ".bin");
   scene::save_checkpoint(*first, path, "coupled test");
 
   auto resumed = setup.make(scene::checkpoint_particles<CoupledSetup::Scene::Dem>(path));
