@@ -25,8 +25,10 @@ using namespace robust;
 
 namespace {
 
+// `tag` names the checkpoint file: ctest runs the test cases as parallel processes, so each
+// case needs a file of its own.
 template <class E = Engine>
-void check_dem_restart(int threads) {
+void check_dem_restart(int threads, const std::string& tag) {
   const int n_steps = 40, m_steps = 60;
   const BasicDemSetup<E> setup(threads);
   auto straight = setup.make(setup.initial);
@@ -39,7 +41,7 @@ void check_dem_restart(int threads) {
 #ifdef _OPENMP
   REQUIRE(first->force_chunks() == threads);
 #endif
-  const std::string path = scratch("dem_" + std::to_string(threads) + ".bin");
+  const std::string path = scratch("dem_" + tag + ".bin");
   scene::save_checkpoint(*first, path, "dem test");
 
   auto resumed = setup.make(scene::checkpoint_particles<E>(path));
@@ -69,19 +71,19 @@ void check_dem_restart(int threads) {
 
 }  // namespace
 
-TEST_CASE("DemEngine restart from a checkpoint is bit-identical, one chunk", "[physics][restart]") { check_dem_restart(1); }
+TEST_CASE("DemEngine restart from a checkpoint is bit-identical, one chunk", "[physics][restart]") { check_dem_restart(1, "one_chunk"); }
 
 TEST_CASE("DemEngine restart from a checkpoint is bit-identical, two OpenMP chunks", "[physics][restart]") {
-  check_dem_restart(2);
+  check_dem_restart(2, "two_chunks");
 }
 
 TEST_CASE("DemEngine restart is bit-identical with the history stored as double", "[physics][restart]") {
-  check_dem_restart<scene::DemEngine<scene::PaperDemRecipeDoubleHistory>>(1);
+  check_dem_restart<scene::DemEngine<scene::PaperDemRecipeDoubleHistory>>(1, "double_history");
 }
 
 TEST_CASE("DemEngine restart is bit-identical with double AB3 rings; a float-ring engine refuses it", "[physics][restart]") {
   using DoubleRing = scene::DemEngine<scene::PaperDemRecipeDoubleRing>;
-  check_dem_restart<DoubleRing>(1);
+  check_dem_restart<DoubleRing>(1, "double_ring_restart");
   // The rings' records carry their element size: a double-ring checkpoint cannot be read into the
   // paper recipe's float rings (nor the reverse), which would otherwise be a silent conversion.
   const BasicDemSetup<DoubleRing> setup(1);
