@@ -243,6 +243,31 @@ class GasSolver {
       advance_boundaries_and_finish(h);
     }
   }
+  // step(dt) whose first integration step reuses the rates of the last compute_rates() with the
+  // external force density as it is now: one rate evaluation fewer, the same bits as step(dt).
+  // For a caller that computed the rates at t_n with no external force to read the pressure
+  // gradient, then set the force (CoupledScene, steps 3 and 5). The caller vouches that the
+  // state and voidage are those of that call; the clock and the zero force are checked, and
+  // without them (or with SSP-RK3) this is step(dt).
+  void step_reusing_rates(real dt) {
+    require_positive("dt", dt);
+    if (!(rates_without_force_ && rates_step_ == step_ && rates_time_ == time_) ||
+        params_.time_scheme != TimeScheme::adams_bashforth3) {
+      step(dt);
+      return;
+    }
+    const real h = dt / params_.substeps;
+    add_external_to_rates();
+    check_time_step(h);
+    history_.advance(conserved_.data(), rates_.data(), h);
+    advance_boundaries_and_finish(h);
+    for (int s = 1; s < params_.substeps; ++s) {
+      compute_rates();
+      check_time_step(h);
+      history_.advance(conserved_.data(), rates_.data(), h);
+      advance_boundaries_and_finish(h);
+    }
+  }
   // For a caller that advances conserved() itself from rates() (e.g. with the particles' AB3):
   // advances the boundary states (LODI invariants) and the clock, checks the new state.
   void end_step(real dt) {
@@ -419,22 +444,36 @@ class GasSolver {
   void compute_rates_at(real time) {
     unpack();
     ghosts_.fill(fields_, time, aux_.data(), aux_rate_.data());
-    // Body forces: the external source, and gravity on collapsed axes (on active axes it is
-    // part of the well-balanced source of the sweep).
+    // Gravity on collapsed axes (on active axes it is part of the well-balanced source of the
+    // sweep), the sweep's fluxes, then the external source last: the rates without it are then
+    // exact, and adding a force later (step_reusing_rates) gives the same bits as computing anew.
     const Index C = grid_.cell_count();
     real* __restrict rate = rates_.data();
-    const real* __restrict external = external_.data();
     const real* __restrict mass = conserved_.data();
-    for (Index c = 0; c < C; ++c) {
-      rate[c] = 0.0;
-      for (int d = 0; d < 3; ++d) rate[(d + 1) * C + c] = external[3 * c + d];
-    }
+    rates_.setZero();
     for (int d = 0; d < 3; ++d)
       if (!layout_.active[d] && params_.gravity[d] != 0.0) {
         const real g = params_.gravity[d];
         for (Index c = 0; c < C; ++c) rate[(d + 1) * C + c] += g * mass[c];
       }
     sweep_.run(fields_, ghosts_, SweepOutput{rates_.data(), &gradient_, &boundary_pressure_, &boundary_mass_flux_, &face_slot_});
+    rates_without_force_ = add_external_to_rates();
+    rates_step_ = step_;
+    rates_time_ = time;
+  }
+  // rates += the external force density; true when it was zero throughout.
+  bool add_external_to_rates() {
+    const Index C = grid_.cell_count();
+    real* __restrict rate = rates_.data();
+    const real* __restrict external = external_.data();
+    int nonzero = 0;
+    for (int d = 0; d < 3; ++d)
+      for (Index c = 0; c < C; ++c) {
+        const real f = external[3 * c + d];
+        rate[(d + 1) * C + c] += f;
+        nonzero |= int(f != 0.0);
+      }
+    return nonzero == 0;
   }
 
   Grid grid_;
@@ -456,6 +495,10 @@ class GasSolver {
   std::array<int, 6> face_slot_{};
   std::vector<ArrayX> boundary_pressure_, boundary_mass_flux_;
   real max_speed_ = 0.0, min_density_ = 1.0;
+  // The last compute_rates(): whether its external force was zero, its step and clock.
+  bool rates_without_force_ = false;
+  long long rates_step_ = -1;
+  real rates_time_ = 0.0;
   real time_ = 0.0;
   long long step_ = 0;
 };

@@ -11,7 +11,8 @@
 //   5. gas: rates again with the reaction, AB3 advance in `gas_substeps` equal sub-steps (the
 //      gas's own CFL limit may be below the particles' dt; the reaction is held over them);
 //      particles: AB3 advance  (t_{n+1})
-// Step 3 costs one extra gas-rate evaluation; the gas has ~10^3 cells against ~10^5 particles.
+// Step 5's first rates are step 3's with the reaction added (GasSolver::step_reusing_rates: the
+// same bits as evaluating them again), so step 3 costs no extra gas-rate evaluation.
 // The recipe adds to a DEM recipe: `gas_solver`, `drag_law`, `voidage_scheme`.
 // set_timer() turns on a time breakdown of the step, CPU or wall (bench/coupled_step.cpp).
 // Tested in tests/physics/{pressure_partition,fluidization_curve,sound_wave_pipeline}_test.cpp.
@@ -147,7 +148,8 @@ class CoupledScene {
       check_coupled_dt(*this, params_.drag_dt_guard);
     }
     const real gas_dt = dt / real(substeps_);
-    for (int k = 0; k < substeps_; ++k) gas_.step(gas_dt);
+    gas_.step_reusing_rates(gas_dt);  // its first rates: step 3's, with the reaction added
+    for (int k = 1; k < substeps_; ++k) gas_.step(gas_dt);
     clock.lap(&CoupledStepTimes::gas_advance);
     dem_.finish_step();
     guard_coupled_step(*this, params_.run_guard);

@@ -168,3 +168,49 @@ TEST_CASE("the paper's dt needs two AB3 substeps (or SSP-RK3) on its 2-D grid", 
   bad.substeps = 0;
   CHECK_THROWS_WITH(GasSolver<>(paper_grid(), b, bad), Contains("substeps"));
 }
+
+TEST_CASE("a step reusing the force-free rates of t_n gives the bits of a step computing them again", "[fluid][solver]") {
+  // CoupledScene's pattern: rates at t_n with no external force (for the pressure gradient),
+  // then a force, then the step. The inlet and the outlet's boundary state (aux) and two
+  // sub-steps are on, so every part of the rates is exercised; the force varies per cell and step.
+  Boundaries b;
+  b.set_axis(0, FreeSlipWall{}).set(Face::y_lower, MassFlowInlet({0.00935, 1.0, 0.0}));
+  b.set(Face::y_upper, RiemannOutlet({1.0e5, 0.0}));
+  GasSolver<>::Params two;
+  two.substeps = 2;
+  GasSolver<> fresh(paper_grid(), b, two), reused(paper_grid(), b, two);
+  ArrayX eps(fresh.grid().cell_count());
+  for (Index c = 0; c < eps.size(); ++c) eps[c] = 0.4 + 0.5 * double(c % 7) / 7.0;
+  for (auto* g : {&fresh, &reused}) {
+    g->set_voidage(eps);
+    g->set_hydrostatic(1.0e5, g->grid().upper());
+  }
+  const double dt = 3.25e-7;
+  for (int n = 0; n < 300; ++n) {
+    for (auto* g : {&fresh, &reused}) {
+      g->external_force_density().setZero();
+      g->compute_rates();
+      for (Index c = 0; c < eps.size(); ++c)
+        g->external_force_density().col(c) = Vec3(1e3 * std::sin(0.1 * double(n + c)), -2e3 + double(c), 0.0);
+    }
+    fresh.step(dt);
+    reused.step_reusing_rates(dt);
+  }
+  CHECK(reused.step_count() == fresh.step_count());
+  CHECK(reused.time() == fresh.time());
+  CHECK((reused.conserved().array() == fresh.conserved().array()).all());
+  CHECK((reused.pressure_gradient().array() == fresh.pressure_gradient().array()).all());
+  // Rates computed with a force, or a clock moved since: it computes them (as step() does).
+  GasSolver<> plain(paper_grid(), b, two), guarded(paper_grid(), b, two);
+  for (auto* g : {&plain, &guarded}) {
+    g->set_hydrostatic(1.0e5, g->grid().upper());
+    g->external_force_density().setConstant(5.0);
+    g->compute_rates();
+    g->external_force_density().setConstant(-7.0);
+  }
+  plain.step(dt);
+  guarded.step_reusing_rates(dt);
+  guarded.step_reusing_rates(dt);  // the last rates are of the step before: recomputed
+  plain.step(dt);
+  CHECK((guarded.conserved().array() == plain.conserved().array()).all());
+}
