@@ -5,13 +5,21 @@
 // neighbour-list rebuild), voidage weights, gas rates at t_n, contacts, drag + pressure forces,
 // gas sub-steps, particle integration; and the same particles DEM-only for the coupled/DEM ratio,
 // the two timed in alternating blocks of steps (--block) so that both see the VM's drift.
-// The stacked bed below is still settling and rebuilds its lists every few steps, which inflates
-// the DEM step; the parts also give the ratio without rebuilds and at a chosen rebuild interval.
-// The bed is cached in --state (read if present). Without one it is built: --input stacks
-// copies of a smaller settled bed (e.g. the 10^4 bed of docs/performance.md) upwards until
-// --particles are placed (a gap of one diameter between copies: the first steps settle them
-// a little), otherwise the bed builder settles --particles from scratch (small runs only:
-// 1.1e5 from scratch takes ~2 h). Prints figures and a final JSON line; never fails on time.
+// Two beds (--bed):
+//  - fluidized (the one the study steps): the quick sound-wave column (case 1's height, one cell
+//    wide, periodic sides, --particles / 12 particles) settled, expanded and fluidized at 1.1 U_mf
+//    by SoundWaveBed as the driver does (~3 min on 2 cores), then tiled 12 times across case 1's
+//    width; copies crossing the two side walls are dropped (~3 % of them). The gas carries the
+//    bed: few particles touch (~0.05 contacts per particle), and the DEM step is mostly the
+//    list's distance tests;
+//  - stacked: copies of a smaller settled bed (--input, e.g. the 10^4 bed of docs/performance.md)
+//    stacked upwards until --particles are placed (a gap of one diameter between copies), or
+//    without --input the bed builder settles --particles from scratch (small runs only: 1.1e5
+//    from scratch takes ~2 h). Such a bed is still settling and rebuilds its lists every few
+//    steps, which inflates the DEM step.
+// The parts also give the ratio without rebuilds and at a chosen rebuild interval. The bed is
+// cached in --state (read if present, whichever --bed). Prints figures and a final JSON line;
+// never fails on time.
 #include <fluidbed/io/options.hpp>
 #include <fluidbed/io/particle_state_file.hpp>
 #include <fluidbed/scene/sound_wave_bed.hpp>
@@ -23,6 +31,7 @@
 #include <fstream>
 #include <memory>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #ifdef _OPENMP
@@ -57,6 +66,40 @@ io::ParticleStateFile stack_beds(const io::ParticleStateFile& bed, Index n, cons
     out.radius(k) = bed.radius(i);
     if (out.position(1, k) + out.radius(k) > upper[1])
       throw InvalidParameter("particles", double(n), "few enough that the stacked copies fit the domain height");
+  }
+  return out;
+}
+
+// The quick column settled, expanded and fluidized (SoundWaveBed, as the driver does), tiled
+// `wide.cells_x` times along x into the walled box of `wide`; copies crossing a side wall dropped.
+io::ParticleStateFile fluidized_columns(const scene::SoundWaveConfig& wide, Index column_particles) {
+  scene::SoundWaveConfig c = scene::SoundWaveConfig::for_case("quick");
+  c.particles = column_particles;
+  c.cells_y = wide.cells_y;
+  c.threads = wide.threads;
+  const scene::SoundWaveBed<> column(c);
+  io::Progress progress(true, 10.0);
+  auto bed = column.make_scene(column.expand(column.settle(progress)));
+  column.fluidize(*bed, progress);
+  const particles::ParticleStore& p = bed->particles();
+  const real width = real(c.cells_x) * c.cell_dx, outer = real(wide.cells_x) * wide.cell_dx;
+  std::vector<Vec3> x;
+  std::vector<real> r;
+  for (Index copy = 0; copy < wide.cells_x; ++copy)
+    for (Index i = 0; i < p.size(); ++i) {
+      const Vec3 at = p.position.col(i) + Vec3(real(copy) * width, 0.0, 0.0);
+      if (at[0] - p.radius(i) < 0.0 || at[0] + p.radius(i) > outer) continue;  // across a side wall
+      x.push_back(at);
+      r.push_back(p.radius(i));
+    }
+  io::ParticleStateFile out;
+  out.lower = Vec3::Zero();
+  out.upper = wide.domain_upper();
+  out.position.resize(3, static_cast<Index>(r.size()));
+  out.radius.resize(static_cast<Index>(r.size()));
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    out.position.col(static_cast<Index>(k)) = x[k];
+    out.radius(static_cast<Index>(k)) = r[k];
   }
   return out;
 }
@@ -108,7 +151,9 @@ int main(int argc, char** argv) {
   opt.add_int("particles", 107800, "particles", 1);
   opt.add_int("cells_y", 0, "gas cell rows (0: 208 x particles / 107800, at least 20)", 0, 100000);
   opt.add_string("state", "", "cache file for the bed (read if present, else written); empty: no cache");
-  opt.add_string("input", "", "a settled bed to stack upwards when there is no --state (empty: settle from scratch)");
+  opt.add_string("bed", "fluidized", "the bed when there is no --state: the quick column fluidized and tiled across case 1, "
+                 "or a stacked settled bed (--input)", {"fluidized", "stacked"});
+  opt.add_string("input", "", "--bed stacked: a settled bed to stack upwards (empty: settle from scratch)");
   opt.add_int("steps", 100, "timed steps", 1);
   opt.add_int("warmup", 20, "untimed coupled steps first (gas on)", 0);
   opt.add_int("threads", 1, "OpenMP threads (DEM force loops, interphase forces)", 1, 256);
@@ -125,7 +170,8 @@ int main(int argc, char** argv) {
 #ifdef _OPENMP
     omp_set_num_threads(static_cast<int>(opt.integer("threads")));
 #endif
-    const Index n = opt.integer("particles");
+    Index n = opt.integer("particles");
+    const bool fluidized = opt.string("bed") == "fluidized";
     scene::SoundWaveConfig config = scene::SoundWaveConfig::for_case("1");
     config.particles = n;
     config.threads = static_cast<int>(opt.integer("threads"));
@@ -137,6 +183,9 @@ int main(int argc, char** argv) {
     if (!cache.empty() && std::ifstream(cache).good()) {
       state = io::read_particle_state(cache);
       std::printf("bed read from %s\n", cache.c_str());
+    } else if (fluidized) {
+      state = fluidized_columns(config, n / config.cells_x);
+      std::printf("bed: the quick column fluidized, tiled %lld times\n", static_cast<long long>(config.cells_x));
     } else if (!opt.string("input").empty()) {
       state = stack_beds(io::read_particle_state(opt.string("input")), n, upper);
       std::printf("bed stacked from copies of %s\n", opt.string("input").c_str());
@@ -150,9 +199,12 @@ int main(int argc, char** argv) {
       std::printf("bed settled from scratch\n");
     }
     if (!cache.empty() && !std::ifstream(cache).good()) io::write_particle_state(cache, state);
-    if (state.radius.size() != n || (state.upper - upper).norm() > 1e-9)
+    // A fluidized bed keeps the copies that fit between the walls: up to --particles.
+    if ((fluidized ? state.radius.size() > n : state.radius.size() != n) || (state.upper - upper).norm() > 1e-9)
       throw InvalidParameter("bed in --state", double(state.radius.size()),
-                             "a bed of --particles in the case-1 box 5.4 mm x cells_y x 0.6 mm x 1.25 mm");
+                             std::string(fluidized ? "at most" : "exactly") +
+                                 " --particles in the case-1 box 5.4 mm x cells_y x 0.6 mm x 1.25 mm");
+    n = state.radius.size();
     particles::ParticleStore store;
     store.resize(n);
     for (Index i = 0; i < n; ++i) store.set_sphere(i, state.position.col(i), state.radius(i), config.material.density);

@@ -22,7 +22,7 @@
 #include <fluidbed/core/constants.hpp>
 #include <fluidbed/core/error.hpp>
 #include <fluidbed/core/types.hpp>
-#include <fluidbed/coupling/reaction_scatter.hpp>
+#include <fluidbed/coupling/block_reaction.hpp>
 #include <fluidbed/drag/reynolds.hpp>
 #include <fluidbed/voidage/transfer_weights.hpp>
 
@@ -92,12 +92,12 @@ class InterphaseForces {
   // gather; the drag law, K_p = 3 pi mu d eps_p F(eps_p, Re_p); then apply_held()'s pass with
   // those K_p. The law has its own loop because its log and exps are calls, each a long chain
   // of dependent operations: inside the gather's loop they left no independent work to overlap
-  // (2 threads, case 1: the one loop took 5.1 ms). The reaction is scattered to the cells
-  // afterwards, each cell's sum in particle order (coupling/reaction_scatter.hpp, which indexes
-  // the weights by cell here), so every sum, and the result, is the same bit for bit whatever
-  // the thread count, and the same as apply_held() with these K_p. `same_weights`: the caller
-  // vouches that the weights are unchanged since the last call (e.g. CoupledScene between two
-  // voidage updates), so their cell index is kept; by default it is made again.
+  // (2 threads, case 1: the one loop took 5.1 ms). The force pass sums the reaction in blocks
+  // of particles of a fixed count, added to the cells in block order (coupling/block_reaction.hpp,
+  // which plans the blocks' cell ranges from the weights here), so every sum, and the result, is
+  // the same bit for bit whatever the thread count, and the same as apply_held() with these K_p.
+  // `same_weights`: the caller vouches that the weights are unchanged since the last call (e.g.
+  // CoupledScene between two voidage updates), so their plan is kept; by default it is made again.
   void apply(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
              const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density,
              ParticleCouplingParts* parts = nullptr, int threads = 1, bool same_weights = false) const {
@@ -162,12 +162,14 @@ class InterphaseForces {
       coefficient[p] = 3.0 * pi * mu * (2.0 * r[p]) * eps_p[p] * normalized;
     }
     if (failure) std::rethrow_exception(failure);
-    held_forces(weights, gas, particle_velocity, radius, particle_force, parallel ? threads : 1);
+    const int team = parallel ? threads : 1;
+    if (!same_weights || !reaction_.plans(weights, gas.cell_count())) reaction_.plan(weights, gas.cell_count(), team);
+    held_forces(weights, gas, particle_velocity, radius, particle_force, cell_force_density, team,
+                parts ? &parts->drag : nullptr);
     if (parts) {
       parts->voidage = voidage_;
       parts->reynolds = reynolds_;
       parts->drag_coefficient = coefficient_;
-      parts->drag = drag_;
       for (Index p = 0; p < n; ++p) {  // held_forces()'s f_pressure again (diagnostics only)
         Vec3 grad_p = Vec3::Zero();
         for (Index k = weights.begin(p); k < weights.end(p); ++k) grad_p += weights.weight(k) * gas.pressure_gradient->col(weights.cell(k));
@@ -175,8 +177,6 @@ class InterphaseForces {
         parts->pressure_gradient.col(p) = -((pi / 6.0) * d * d * d) * grad_p;
       }
     }
-    if (!same_weights || !scatter_.indexes(weights, gas.cell_count())) scatter_.index(weights, gas.cell_count(), parallel ? threads : 1);
-    scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), parallel ? threads : 1);
   }
 
   // The same forces with the drag coefficients K_p = 3 pi mu d eps_p F(eps_p, Re_p) of the last
@@ -185,7 +185,7 @@ class InterphaseForces {
   // holding K_p for k steps lags only its Re dependence by at most k - 1 steps (what it costs:
   // docs/performance.md, session 5). Without coefficients held for n particles it is apply().
   // The weights must be those of the last apply() (as the coefficients are), or changed since
-  // with weights_changed() called: their cell index is then made again.
+  // with weights_changed() called: their plan is then made again.
   void apply_held(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
                   const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density, int threads = 1) const {
     const Index n = weights.particle_count();
@@ -193,37 +193,40 @@ class InterphaseForces {
       apply(weights, gas, particle_velocity, radius, particle_force, cell_force_density, nullptr, threads);
       return;
     }
-    // Weights the reaction index was made from were checked then, and are unchanged (whoever
+    // Weights the reaction plan was made from were checked then, and are unchanged (whoever
     // changes them calls weights_changed()): their cells are not scanned again every step.
-    const bool indexed = scatter_.indexes(weights, gas.cell_count());
-    check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density, !indexed);
+    const bool planned = reaction_.plans(weights, gas.cell_count());
+    check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density, !planned);
     const int team = threads > 1 && n >= parallel_threshold ? threads : 1;
-    held_forces(weights, gas, particle_velocity, radius, particle_force, team);
-    if (!indexed) scatter_.index(weights, gas.cell_count(), team);
-    scatter_.scatter(drag_.data(), 1.0 / gas.cell_volume, cell_force_density.data(), team);
+    if (!planned) reaction_.plan(weights, gas.cell_count(), team);
+    held_forces(weights, gas, particle_velocity, radius, particle_force, cell_force_density, team);
   }
 
   // The weights were changed in place since the last apply() (CoupledScene::update_voidage):
-  // apply(same_weights) and apply_held() index them again.
-  void weights_changed() const { scatter_.forget(); }
+  // apply(same_weights) and apply_held() plan them again.
+  void weights_changed() const { reaction_.forget(); }
 
   // K_p of the last apply() [kg s^-1], for checkpoints; set_held_coefficients restores them.
   const ArrayX& held_coefficients() const { return coefficient_; }
   void set_held_coefficients(const ArrayX& k) const { coefficient_ = k; }
+
+  // The blocks of the reaction's sums for the weights of the last call (diagnostics, tests).
+  const BlockReaction& reaction_blocks() const { return reaction_; }
 
   // Fewer particles than this: one thread (the team's start costs more than it saves).
   static constexpr Index parallel_threshold = 4000;
 
  private:
   // f_drag = K_p (u_p - v_p) and f_pressure = -V_p grad p_p from the gather, added to
-  // particle_force as one sum; f_drag kept in drag_ for the reaction. Raw pointers, the written
-  // ones __restrict, and the sums in named scalars: through the Eigen objects the data pointers
-  // were reloaded after every store (0.93 -> 0.81 ms at 109,000 particles,
-  // bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
+  // particle_force as one sum, and -w_pc f_drag / V_cell summed into the particle's block's
+  // buffer, then the buffers into cell_force_density (the plan must be current). `drag`: f_drag
+  // per particle too (diagnostics). Raw pointers, the written ones __restrict, and the sums in
+  // named scalars: through the Eigen objects the data pointers were reloaded after every store
+  // (0.93 -> 0.81 ms at 109,000 particles, bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
   void held_forces(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
-                   const ArrayX& radius, Matrix3X& particle_force, int team) const {
-    const Index n = weights.particle_count();
-    drag_.resize(3, n);
+                   const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density, int team,
+                   Matrix3X* drag = nullptr) const {
+    if (drag) drag->resize(3, weights.particle_count());
     const Index* __restrict offset = weights.offsets.data();
     const Index* __restrict cell = weights.cells.data();
     const real* __restrict weight = weights.weights.data();
@@ -233,35 +236,51 @@ class InterphaseForces {
     const real* __restrict r = radius.data();
     const real* __restrict coefficient = coefficient_.data();
     real* __restrict force = particle_force.data();
-    real* __restrict drag = drag_.data();
+    real* __restrict drag_out = drag ? drag->data() : nullptr;
+    const real inv_cell_volume = 1.0 / gas.cell_volume;
+    const Index blocks = reaction_.blocks();
     (void)team;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
 #endif
-    for (Index p = 0; p < n; ++p) {
-      real ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0;  // u and grad p at the particle
-      for (Index k = offset[p]; k < offset[p + 1]; ++k) {
-        const real* u = u_c + 3 * cell[k];
-        const real* g = grad_p_c + 3 * cell[k];
-        const real w = weight[k];
-        ux += w * u[0];
-        uy += w * u[1];
-        uz += w * u[2];
-        gx += w * g[0];
-        gy += w * g[1];
-        gz += w * g[2];
+    for (Index b = 0; b < blocks; ++b) {
+      real* __restrict sum = reaction_.zeroed_buffer(b);  // 3 per cell from cell `low` on
+      const Index low = reaction_.low_cell(b);
+      for (Index p = reaction_.begin(b); p < reaction_.end(b); ++p) {
+        real ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0;  // u and grad p at the particle
+        for (Index k = offset[p]; k < offset[p + 1]; ++k) {
+          const real* u = u_c + 3 * cell[k];
+          const real* g = grad_p_c + 3 * cell[k];
+          const real w = weight[k];
+          ux += w * u[0];
+          uy += w * u[1];
+          uz += w * u[2];
+          gx += w * g[0];
+          gy += w * g[1];
+          gz += w * g[2];
+        }
+        const real d = 2.0 * r[p];
+        const real volume = (pi / 6.0) * d * d * d;
+        const real* vp = v + 3 * p;
+        const real fx = coefficient[p] * (ux - vp[0]), fy = coefficient[p] * (uy - vp[1]), fz = coefficient[p] * (uz - vp[2]);
+        force[3 * p] += fx + -volume * gx;
+        force[3 * p + 1] += fy + -volume * gy;
+        force[3 * p + 2] += fz + -volume * gz;
+        for (Index k = offset[p]; k < offset[p + 1]; ++k) {
+          const real share = weight[k] * inv_cell_volume;
+          real* s = sum + 3 * (cell[k] - low);
+          s[0] -= share * fx;
+          s[1] -= share * fy;
+          s[2] -= share * fz;
+        }
+        if (drag_out) {
+          drag_out[3 * p] = fx;
+          drag_out[3 * p + 1] = fy;
+          drag_out[3 * p + 2] = fz;
+        }
       }
-      const real d = 2.0 * r[p];
-      const real volume = (pi / 6.0) * d * d * d;
-      const real* vp = v + 3 * p;
-      const real fx = coefficient[p] * (ux - vp[0]), fy = coefficient[p] * (uy - vp[1]), fz = coefficient[p] * (uz - vp[2]);
-      force[3 * p] += fx + -volume * gx;
-      force[3 * p + 1] += fy + -volume * gy;
-      force[3 * p + 2] += fz + -volume * gz;
-      drag[3 * p] = fx;
-      drag[3 * p + 1] = fy;
-      drag[3 * p + 2] = fz;
     }
+    reaction_.add_to(cell_force_density.data());
   }
 
   static void check_inputs(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
@@ -293,10 +312,9 @@ class InterphaseForces {
     if (got != want) throw InvalidParameter(name, static_cast<double>(got), "exactly " + std::to_string(want));
   }
   DragLaw law_{};
-  mutable Matrix3X drag_;        // f_drag per particle between the parallel pass and the scatter (scratch)
   mutable ArrayX coefficient_;   // K_p of the last apply(), for apply_held()
   mutable ArrayX voidage_, reynolds_;  // eps_p and Re_p between apply()'s passes (scratch)
-  mutable ReactionScatter scatter_;  // the weights of the last apply(), indexed by cell
+  mutable BlockReaction reaction_;  // the blocks of the weights of the last apply(), and their sums
 };
 
 }  // namespace fluidbed::coupling

@@ -8,8 +8,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 using namespace fluidbed;
 using namespace fluidbed::coupling;
@@ -231,55 +234,117 @@ TEST_CASE("interphase forces: held drag coefficients", "[coupling]") {
   CHECK(force3 == force4);
 }
 
-// The reaction scattered cell by cell (coupling/reaction_scatter.hpp) performs, per cell, the
-// particle-major loop's operations in the same order: equal bits, whatever the threads of the
-// index (a parallel counting sort) and of the scatter (runs of cells cut by entry count). Two
-// layouts: entries over all cells, and a bed's, all in the lowest fifth of the cells (the rest
-// empty, which an equal split of the cells would give to one thread).
-TEST_CASE("interphase forces: the cell-major reaction scatter gives the particle-major bits", "[coupling]") {
-  const Index n = ReactionScatter::parallel_threshold + 1000, cells = 150;  // the index runs on threads
-  for (const Index used_cells : {cells, cells / 5}) {
-    std::mt19937_64 rng(31);
-    std::uniform_int_distribution<Index> cell(0, used_cells - 1), count(1, 3);
+// The reaction summed in blocks of particles (coupling/block_reaction.hpp): the same bits for 1,
+// 2 and 3 threads, and the particle-major sum to round-off. Two layouts: a 2-D bed sorted by
+// row as the DEM sorts its particles (narrow blocks of the smallest size), and random order (every
+// block touches most cells: the blocks grow until the buffers are within a few copies of the cells).
+TEST_CASE("interphase forces: the block-summed reaction is the particle-major sum, for any thread count", "[coupling]") {
+  const Index n = InterphaseForces<drag::Beetstra>::parallel_threshold + 1000;  // the pass runs on threads
+  for (const bool sorted : {true, false}) {
+    Scene s = random_scene(31, n);
+    s.grid.cells = {12, 40, 1};
+    s.grid.spacing = Vec3(0.45e-3, 0.6e-3, 1.25e-3);
+    s.grid.periodic = {false, false, false};
+    std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u01(0, 1), sym(-1, 1);
-    voidage::TransferWeights w;
-    w.clear(n);
-    for (Index p = 0; p < n; ++p) {
-      for (Index k = count(rng); k > 0; --k) w.push(cell(rng), u01(rng));
-      w.close_particle();
-    }
-    Matrix3X drag(3, n), start(3, cells);
-    for (Index p = 0; p < n; ++p) drag.col(p) = Vec3(sym(rng), sym(rng), sym(rng)) * 1e-6;
-    for (Index c = 0; c < cells; ++c) start.col(c) = Vec3(sym(rng), sym(rng), sym(rng));
-    const real inv_volume = 1.0 / 1.35e-10;
-    Matrix3X reference = start;
     for (Index p = 0; p < n; ++p)
-      for (Index k = w.begin(p); k < w.end(p); ++k) {
-        const real share = w.weight(k) * inv_volume;
-        for (int a = 0; a < 3; ++a) reference(a, w.cell(k)) -= share * drag(a, p);
+      for (int a = 0; a < 3; ++a) {
+        const real R = s.radius(p), L = s.grid.extent()[a];
+        s.position(a, p) = a == 2 ? R + (L - 2 * R) * u01(rng) : L * u01(rng);
       }
-    for (int index_threads : {1, 2, 3}) {
-      ReactionScatter scatter;
-      scatter.index(w, cells, index_threads);
-      REQUIRE(scatter.indexes(w, cells));
-      for (int threads : {1, 2, 3}) {
-        Matrix3X out = start;
-        scatter.scatter(drag.data(), inv_volume, out.data(), threads);
-        INFO("cells used " << used_cells << ", index threads " << index_threads << ", scatter threads " << threads);
-        CHECK(out == reference);
-      }
-      scatter.forget();
-      CHECK_FALSE(scatter.indexes(w, cells));
+    if (sorted) {  // by the row of the centre, then x (the DEM's cell order has y slowest)
+      std::vector<Index> order(static_cast<std::size_t>(n));
+      for (Index p = 0; p < n; ++p) order[static_cast<std::size_t>(p)] = p;
+      const Matrix3X x = s.position;
+      auto row = [&](Index p) { return std::floor(x(1, p) / 0.2e-3); };
+      std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+        return std::make_pair(row(a), x(0, a)) < std::make_pair(row(b), x(0, b));
+      });
+      for (Index p = 0; p < n; ++p) s.position.col(p) = x.col(order[static_cast<std::size_t>(p)]);
+    }
+    voidage::ExactOverlap{}.build(s.grid, s.position, s.radius, s.weights);
+    const Index cells = s.grid.cell_count();
+    s.eps = ArrayX::Constant(cells, 0.45);
+    s.rho = ArrayX::Constant(cells, 1.13);
+    s.u.resize(3, cells);
+    s.grad_p.resize(3, cells);
+    Matrix3X start(3, cells);
+    for (Index c = 0; c < cells; ++c) {
+      s.u.col(c) = Vec3(0.02 * sym(rng), 0.1 + 0.05 * sym(rng), 0.02 * sym(rng));
+      s.grad_p.col(c) = Vec3(50 * sym(rng), -5900 + 200 * sym(rng), 50 * sym(rng));
+      start.col(c) = Vec3(sym(rng), sym(rng), sym(rng));
+    }
+    const InterphaseForces<drag::Beetstra> kernel;
+    ParticleCouplingParts parts;
+    Matrix3X force = Matrix3X::Zero(3, n), one = start;
+    kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, one, &parts, 1);
+    // The particle-major sum, and the sum of the magnitudes of its terms per cell.
+    const real inv_volume = 1.0 / s.grid.cell_volume();
+    Matrix3X reference = start, magnitude = start.cwiseAbs();
+    for (Index p = 0; p < n; ++p)
+      for (Index k = s.weights.begin(p); k < s.weights.end(p); ++k)
+        for (int a = 0; a < 3; ++a) {
+          reference(a, s.weights.cell(k)) -= s.weights.weight(k) * inv_volume * parts.drag(a, p);
+          magnitude(a, s.weights.cell(k)) += std::abs(s.weights.weight(k) * inv_volume * parts.drag(a, p));
+        }
+    // Another order of the same <= n additions per cell: each rounding is at most 2^-53 of a
+    // partial sum, itself at most the magnitude, so n 2^-53 (~6e-13) bounds the difference.
+    const Index block = kernel.reaction_blocks().block_size();
+    INFO((sorted ? "sorted" : "random order") << " bed, block size " << block);
+    CHECK((block == BlockReaction::smallest_block) == sorted);
+    CHECK(((one - reference).cwiseAbs().array() <= 1e-12 * magnitude.array()).all());
+    for (int threads : {2, 3}) {
+      Matrix3X other = start, other_force = Matrix3X::Zero(3, n);
+      kernel.apply(s.weights, s.gas(), s.velocity, s.radius, other_force, other, nullptr, threads);
+      INFO("threads " << threads);
+      CHECK(other == one);
+      CHECK(other_force == force);
     }
   }
-  // No particles: an empty index, and a scatter that leaves the cells as they were.
+  // No particles: no blocks, and the cells are left as they were.
   voidage::TransferWeights none;
   none.clear(0);
-  ReactionScatter scatter;
-  scatter.index(none, cells, 2);
-  Matrix3X out = Matrix3X::Ones(3, cells);
-  scatter.scatter(nullptr, 1.0, out.data(), 2);
-  CHECK(out == Matrix3X::Ones(3, cells));
+  BlockReaction reaction;
+  reaction.plan(none, 150, 2);
+  CHECK(reaction.blocks() == 0);
+  Matrix3X out = Matrix3X::Ones(3, 150);
+  reaction.add_to(out.data());
+  CHECK(out == Matrix3X::Ones(3, 150));
+}
+
+// BlockReaction's plan alone: sorted entries keep the smallest blocks; random ones grow them
+// until the buffers hold at most buffer_cell_copies copies of the cells' sums.
+TEST_CASE("block reaction plan: block size from the weights' cell ranges", "[coupling]") {
+  const Index cells = 400, n = 20000;
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<Index> any(0, cells - 1);
+  voidage::TransferWeights sorted, shuffled;
+  sorted.clear(n);
+  shuffled.clear(n);
+  for (Index p = 0; p < n; ++p) {
+    const Index c = p * cells / n;  // particles in cell order, two entries each
+    sorted.push(c, 0.7);
+    sorted.push(std::min(c + 1, cells - 1), 0.3);
+    sorted.close_particle();
+    shuffled.push(any(rng), 0.7);
+    shuffled.push(any(rng), 0.3);
+    shuffled.close_particle();
+  }
+  for (int threads : {1, 2}) {
+    BlockReaction a, b;
+    a.plan(sorted, cells, threads);
+    b.plan(shuffled, cells, threads);
+    CHECK(a.block_size() == BlockReaction::smallest_block);
+    CHECK(a.blocks() == (n + a.block_size() - 1) / a.block_size());
+    CHECK(a.low_cell(1) == BlockReaction::smallest_block * cells / n);
+    // Every random block spans nearly all cells: blocks <= buffer_cell_copies of them.
+    CHECK(b.blocks() <= BlockReaction::buffer_cell_copies);
+    CHECK(b.block_size() > BlockReaction::smallest_block);
+    CHECK(a.plans(sorted, cells));
+    CHECK_FALSE(a.plans(shuffled, cells));
+    a.forget();
+    CHECK_FALSE(a.plans(sorted, cells));
+  }
 }
 
 // Weights changed in place (same object, same sizes) and announced with weights_changed(): the
