@@ -172,6 +172,8 @@ int main(int argc, char** argv) {
 #endif
     Index n = opt.integer("particles");
     const bool fluidized = opt.string("bed") == "fluidized";
+    if (fluidized && !opt.string("input").empty())
+      throw InvalidParameter("--input '" + opt.string("input") + "'", 0.0, "given with --bed stacked only (the fluidized bed is built)");
     scene::SoundWaveConfig config = scene::SoundWaveConfig::for_case("1");
     config.particles = n;
     config.threads = static_cast<int>(opt.integer("threads"));
