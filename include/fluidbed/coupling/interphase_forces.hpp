@@ -30,6 +30,8 @@
 #include <cmath>
 #include <exception>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace fluidbed::coupling {
 
@@ -77,6 +79,14 @@ struct ParticleCouplingParts {
   }
 };
 
+// Whether a drag law evaluates F over arrays (normalized_drag_batch(eps, Re, out, n)).
+template <class Law, class = void>
+struct HasBatchDrag : std::false_type {};
+template <class Law>
+struct HasBatchDrag<Law, std::void_t<decltype(std::declval<const Law&>().normalized_drag_batch(
+                             std::declval<const real*>(), std::declval<const real*>(), std::declval<real*>(), Index()))>>
+    : std::true_type {};
+
 template <class DragLaw>
 class InterphaseForces {
  public:
@@ -92,7 +102,8 @@ class InterphaseForces {
   // gather; the drag law, K_p = 3 pi mu d eps_p F(eps_p, Re_p); then apply_held()'s pass with
   // those K_p. The law has its own loop because its log and exps are calls, each a long chain
   // of dependent operations: inside the gather's loop they left no independent work to overlap
-  // (2 threads, case 1: the one loop took 5.1 ms). The force pass sums the reaction in blocks
+  // (2 threads, case 1: the one loop took 5.1 ms). A law with normalized_drag_batch (Beetstra)
+  // is called on runs of batch_run particles, and vectorises. The force pass sums the reaction in blocks
   // of particles of a fixed count, added to the cells in block order (coupling/block_reaction.hpp,
   // which plans the blocks' cell ranges from the weights here), so every sum, and the result, is
   // the same bit for bit whatever the thread count, and the same as apply_held() with these K_p.
@@ -142,26 +153,49 @@ class InterphaseForces {
     }
     Index failed = n;
     std::exception_ptr failure;
-    real* __restrict coefficient = coefficient_.data();
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
-#endif
-    for (Index p = 0; p < n; ++p) {
-      real normalized = 0.0;
-      try {  // an exception must not leave an OpenMP region: the first particle's is rethrown below
-        normalized = law_.normalized_drag(eps_p[p], re_p[p]);
-      } catch (...) {
+    // An exception must not leave an OpenMP region: the first particle's is rethrown below.
+    auto record = [&](Index p) {
 #ifdef _OPENMP
 #pragma omp critical(fluidbed_interphase_failure)
 #endif
-        if (p < failed) {
-          failed = p;
-          failure = std::current_exception();
+      if (p < failed) {
+        failed = p;
+        failure = std::current_exception();
+      }
+    };
+    real* __restrict coefficient = coefficient_.data();
+    if constexpr (HasBatchDrag<DragLaw>::value) {
+      // F for runs of particles in one vectorised call each (drag/beetstra.hpp); a run that
+      // throws names its first invalid particle, and the runs are in particle order.
+      const Index runs = (n + batch_run - 1) / batch_run;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+#endif
+      for (Index b = 0; b < runs; ++b) {
+        const Index p0 = b * batch_run, count = std::min(batch_run, n - p0);
+        try {
+          law_.normalized_drag_batch(eps_p + p0, re_p + p0, coefficient + p0, count);
+        } catch (...) {
+          record(p0);
         }
       }
-      coefficient[p] = 3.0 * pi * mu * (2.0 * r[p]) * eps_p[p] * normalized;
+      if (failure) std::rethrow_exception(failure);
+      for (Index p = 0; p < n; ++p) coefficient[p] *= 3.0 * pi * mu * (2.0 * r[p]) * eps_p[p];
+    } else {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+#endif
+      for (Index p = 0; p < n; ++p) {
+        real normalized = 0.0;
+        try {
+          normalized = law_.normalized_drag(eps_p[p], re_p[p]);
+        } catch (...) {
+          record(p);
+        }
+        coefficient[p] = 3.0 * pi * mu * (2.0 * r[p]) * eps_p[p] * normalized;
+      }
+      if (failure) std::rethrow_exception(failure);
     }
-    if (failure) std::rethrow_exception(failure);
     const int team = parallel ? threads : 1;
     if (!same_weights || !reaction_.plans(weights, gas.cell_count())) reaction_.plan(weights, gas.cell_count(), team);
     held_forces(weights, gas, particle_velocity, radius, particle_force, cell_force_density, team,
@@ -215,6 +249,8 @@ class InterphaseForces {
 
   // Fewer particles than this: one thread (the team's start costs more than it saves).
   static constexpr Index parallel_threshold = 4000;
+  // Particles per call of a batch drag law (a few kB of inputs, in the first-level cache).
+  static constexpr Index batch_run = 512;
 
  private:
   // f_drag = K_p (u_p - v_p) and f_pressure = -V_p grad p_p from the gather, added to

@@ -4,9 +4,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <tuple>
+#include <vector>
 
 using namespace fluidbed;
 using namespace fluidbed::drag;
@@ -239,4 +242,36 @@ TEMPLATE_LIST_TEST_CASE("drag law contract", "[drag]", AllDragLaws) {
     }
   // Positive drag wherever there are solids (the Stokes-limit forms are all > 0 for eps < 1).
   CHECK(law.dimensionless_beta(0.4, 0.0) > 0.0);
+}
+
+// The vectorised batch (core/batch_math.hpp's exp and log, both forms of the inertial term as one
+// with selects) against the scalar law, which uses libm. exp and log are each within 1 ulp of
+// libm; a power Re^a = exp(a log Re) turns log's absolute error (~1 ulp of |log Re| <= 16) into
+// a relative one times a <= 2.5, so the two laws may differ by some 1e-15 relative: 1e-14 allows it.
+TEST_CASE("Beetstra's batch evaluation agrees with the scalar law", "[drag]") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> eps_draw(0.25, 1.0), log10_re(-12.0, 4.0), near1(0.99, 1.01);
+  const Index n = 100003;  // not a multiple of the vector width
+  std::vector<double> eps(n), re(n), out(n);
+  for (Index i = 0; i < n; ++i) {
+    eps[i] = i % 97 == 0 ? 1.0 : eps_draw(rng);
+    re[i] = i % 89 == 0 ? 0.0 : (i % 7 == 0 ? near1(rng) : std::pow(10.0, log10_re(rng)));
+  }
+  re[5] = 1.0;  // the branch point itself
+  const Beetstra law;
+  law.normalized_drag_batch(eps.data(), re.data(), out.data(), n);
+  double worst = 0.0;
+  for (Index i = 0; i < n; ++i) {
+    const double scalar = law.normalized_drag(eps[i], re[i]);
+    worst = std::max(worst, std::abs(out[i] - scalar) / scalar);
+    if (re[i] == 0.0) REQUIRE(out[i] == scalar);  // the viscous term alone, the same operations
+  }
+  INFO("worst relative difference " << worst);
+  CHECK(worst < 1e-14);
+  // Invalid arguments throw as the scalar law does.
+  eps[40] = 1.2;
+  CHECK_THROWS_WITH(law.normalized_drag_batch(eps.data(), re.data(), out.data(), n), Catch::Contains("voidage"));
+  eps[40] = 0.5;
+  re[7] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(law.normalized_drag_batch(eps.data(), re.data(), out.data(), n), Catch::Contains("Reynolds"));
 }
