@@ -17,30 +17,22 @@
 #pragma once
 
 #include <fluidbed/core/types.hpp>
+#include <fluidbed/core/vector_options.hpp>
 
 #include <cstdint>
 #include <cstring>
 #include <limits>
 
-// For the functions of a loop to be vectorised, and the loop itself: without trapping math,
-// GCC will not turn a select next to a division that might trap into vector code (no masks on
-// AVX2), and the functions must share the loop's options to be inlined into it. Nothing enables
-// FP traps, and the options change no value (as for the pair kernel, scene/pair_kernel.hpp).
-#if defined(__GNUC__) && !defined(__clang__)
-#define FLUIDBED_BATCH_OPTIONS __attribute__((optimize("no-math-errno", "no-trapping-math")))
-#else
-#define FLUIDBED_BATCH_OPTIONS
-#endif
 
 namespace fluidbed::batch_math {
 
 namespace detail {
-FLUIDBED_BATCH_OPTIONS inline std::uint64_t bits(real x) {
+FLUIDBED_VECTOR_OPTIONS inline std::uint64_t bits(real x) {
   std::uint64_t u;
   std::memcpy(&u, &x, sizeof u);
   return u;
 }
-FLUIDBED_BATCH_OPTIONS inline real from_bits(std::uint64_t u) {
+FLUIDBED_VECTOR_OPTIONS inline real from_bits(std::uint64_t u) {
   real x;
   std::memcpy(&x, &u, sizeof x);
   return x;
@@ -51,7 +43,7 @@ constexpr real shift = 6755399441055744.0;           // 1.5 2^52: x + shift roun
 constexpr real two52 = 4503599627370496.0;           // 2^52
 }  // namespace detail
 
-FLUIDBED_BATCH_OPTIONS inline real exp(real x) {
+FLUIDBED_VECTOR_OPTIONS inline real exp(real x) {
   using namespace detail;
   constexpr real log2e = 1.44269504088896338700e+00;
   // Beyond these the result is +inf or below the normal range; inside, k fits the exponent field.
@@ -84,7 +76,7 @@ FLUIDBED_BATCH_OPTIONS inline real exp(real x) {
   return x > high ? inf : (x < low ? 0.0 : (x == x ? scaled : x));
 }
 
-FLUIDBED_BATCH_OPTIONS inline real log(real x) {
+FLUIDBED_VECTOR_OPTIONS inline real log(real x) {
   using namespace detail;
   constexpr real sqrt2 = 1.41421356237309504880;
   const std::uint64_t u = bits(x);

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <fluidbed/core/batch_math.hpp>
+#include <fluidbed/core/vector_options.hpp>
 #include <fluidbed/drag/reynolds.hpp>
 
 #include <cmath>
@@ -30,7 +31,7 @@ struct Beetstra {
   explicit Beetstra(const Params& p) { p.validate(); }
 
   // F for checked arguments, without branches (normalized_drag_batch's loop body).
-  FLUIDBED_BATCH_OPTIONS static real normalized_drag_unchecked(real eps, real Re) {
+  FLUIDBED_VECTOR_OPTIONS static real normalized_drag_unchecked(real eps, real Re) {
     const real phi = 1.0 - eps;
     const real eps2 = eps * eps;
     const real viscous = 10.0 * phi / eps2 + eps2 * (1.0 + 1.5 * std::sqrt(phi));
@@ -76,7 +77,7 @@ struct Beetstra {
   // the two forms of the inertial term (Re > 1, Re <= 1) written as one with selects. Within a
   // few ulp of normalized_drag (tests/unit/drag/drag_laws_test.cpp); the same checks, which
   // throw for the first invalid pair.
-  FLUIDBED_BATCH_OPTIONS void normalized_drag_batch(const real* eps, const real* re, real* out, Index n) const {
+  FLUIDBED_VECTOR_OPTIONS void normalized_drag_batch(const real* eps, const real* re, real* out, Index n) const {
     int bad = 0;
     const real inf = std::numeric_limits<real>::infinity();
     for (Index i = 0; i < n; ++i) bad |= int(!(eps[i] > 0.0)) | int(!(eps[i] <= 1.0)) | int(!(re[i] >= 0.0)) | int(!(re[i] < inf));

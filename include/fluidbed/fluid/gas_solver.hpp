@@ -238,9 +238,7 @@ class GasSolver {
         continue;
       }
       compute_rates();
-      check_time_step(h);
-      history_.advance(conserved_.data(), rates_.data(), h);
-      advance_boundaries_and_finish(h);
+      ab3_advance(h);
     }
   }
   // step(dt) whose first integration step reuses the rates of the last compute_rates() with the
@@ -258,14 +256,10 @@ class GasSolver {
     }
     const real h = dt / params_.substeps;
     add_external_to_rates();
-    check_time_step(h);
-    history_.advance(conserved_.data(), rates_.data(), h);
-    advance_boundaries_and_finish(h);
+    ab3_advance(h);
     for (int s = 1; s < params_.substeps; ++s) {
       compute_rates();
-      check_time_step(h);
-      history_.advance(conserved_.data(), rates_.data(), h);
-      advance_boundaries_and_finish(h);
+      ab3_advance(h);
     }
   }
   // For a caller that advances conserved() itself from rates() (e.g. with the particles' AB3):
@@ -410,6 +404,12 @@ class GasSolver {
     }
   }
 
+  // One AB3 integration step of h from the rates as they are now.
+  void ab3_advance(real h) {
+    check_time_step(h);
+    history_.advance(conserved_.data(), rates_.data(), h);
+    advance_boundaries_and_finish(h);
+  }
   void advance_boundaries_and_finish(real dt) {
     if (aux_.size() > 0) aux_history_.advance(aux_.data(), aux_rate_.data(), dt);
     finish_step(dt);

@@ -23,6 +23,7 @@
 
 #include <fluidbed/contact/geometry.hpp>
 #include <fluidbed/core/types.hpp>
+#include <fluidbed/core/vector_options.hpp>
 #include <fluidbed/search/domain.hpp>
 
 #include <cmath>
@@ -44,16 +45,6 @@
 #define FLUIDBED_DEM_PREFETCH(address, for_write) __builtin_prefetch((address), (for_write), 3)
 #else
 #define FLUIDBED_DEM_PREFETCH(address, for_write) ((void)0)
-#endif
-// sqrt that need not set errno is what lets GCC vectorise the pair kernel (and drop a branch
-// per sqrt); the kernel's arguments are never negative, so no errno is lost. No trapping math:
-// GCC sinks the law's guarded divisions into branches, and without AVX-512's masks it will not
-// if-convert a division that might trap, so pass B stayed scalar on AVX2. Nothing enables FP
-// traps, and the option changes no value.
-#if defined(__GNUC__) && !defined(__clang__)
-#define FLUIDBED_DEM_KERNEL_OPTIONS __attribute__((optimize("no-math-errno", "no-trapping-math")))
-#else
-#define FLUIDBED_DEM_KERNEL_OPTIONS
 #endif
 
 namespace fluidbed::scene {
@@ -429,7 +420,7 @@ class PairForceKernel {
 
   // Pass B: the contact law for block contacts [0, n). Outputs the force on i (fx, fy, fz)
   // and n x F_t (tx, ty, tz; torque on i is R_i n x F_t, on j R_j n x F_t).
-  FLUIDBED_DEM_KERNEL_OPTIONS static void evaluate_block(const Inputs& in, Block& block, std::size_t n) {
+  FLUIDBED_VECTOR_OPTIONS static void evaluate_block(const Inputs& in, Block& block, std::size_t n) {
     const ContactModel model = *in.model;
     const std::int32_t* material = in.material;
     const Coefficients* coefficients = in.coefficients;

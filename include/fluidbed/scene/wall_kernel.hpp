@@ -18,6 +18,7 @@
 
 #include <fluidbed/contact/wall.hpp>
 #include <fluidbed/core/types.hpp>
+#include <fluidbed/core/vector_options.hpp>
 #include <fluidbed/scene/pair_kernel.hpp>
 
 #include <cstddef>
@@ -182,7 +183,7 @@ class WallForceKernel {
   }
 
   // Pass B: the law for the block's contacts [0, n); force on the particle and its torque.
-  FLUIDBED_DEM_KERNEL_OPTIONS static void evaluate_block(const Inputs& in, Block& block, std::size_t n) {
+  FLUIDBED_VECTOR_OPTIONS static void evaluate_block(const Inputs& in, Block& block, std::size_t n) {
     const ContactModel model = *in.model;
     const std::int32_t* owner = in.owner;
     const std::int32_t* which = in.wall;
