@@ -1,6 +1,6 @@
 // Run time against error of the voidage schemes on the paper's grid (SPEC §7; docs/coupling.md):
 // ns per particle to build the transfer weights with ExactOverlap (and with each of its fast
-// paths off: inside-one-cell shortcut, 2-D (uncut depth), small-sphere path),
+// paths off: planar batch, inside-one-cell shortcut, 2-D (uncut depth), small-sphere path),
 // Divided (three sub-point sets) and Centroid, and the error each makes in the cell voidage
 // against ExactOverlap (max and RMS over cells). Grid: 12 x 82 x 1 cells of 0.45 x 0.6 x 1.25 mm
 // (2-D, case 1 height 0.049 m), 109,000 spheres of d = 150 um at random positions (mean eps 0.42).
@@ -127,8 +127,9 @@ void run_scheme(benchmark::State& state, const Scheme& scheme, const std::string
   state.SetItemsProcessed(state.iterations() * n);
 }
 
-ExactOverlap exact_with(bool shortcut, bool cut_depth, bool small_path = true) {
+ExactOverlap exact_with(bool shortcut, bool cut_depth, bool small_path = true, bool planar_batch = true) {
   ExactOverlap::Params p;
+  p.planar_batch = planar_batch;
   p.inside_one_cell_shortcut = shortcut;
   p.cut_single_cell_axes = cut_depth;
   p.small_sphere_path = small_path;
@@ -143,6 +144,7 @@ Divided divided_with(int shells, int points, bool shortcut = true) {
 }
 
 void BM_Exact(benchmark::State& s) { run_scheme(s, exact_with(true, false), "Exact"); }
+void BM_Exact_ScalarPath(benchmark::State& s) { run_scheme(s, exact_with(true, false, true, false), "Exact_scalar_path"); }
 void BM_Exact_NoInsideShortcut(benchmark::State& s) { run_scheme(s, exact_with(false, false), "Exact_no_inside_shortcut"); }
 void BM_Exact_CutDepth(benchmark::State& s) { run_scheme(s, exact_with(true, true), "Exact_cut_depth_faces"); }
 void BM_Exact_GeneralPath(benchmark::State& s) { run_scheme(s, exact_with(true, false, false), "Exact_general_path"); }
@@ -238,6 +240,7 @@ void BM_InterphaseForces_Held(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Exact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Exact_ScalarPath)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Exact_NoInsideShortcut)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Exact_CutDepth)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Exact_GeneralPath)->Unit(benchmark::kMillisecond);

@@ -10,10 +10,13 @@
 // sphere smaller than a cell) takes a fixed-size path with at most 8 wedges. In general, along a
 // cut axis the faces a sphere crosses are shared by neighbouring cells, so the wedge volumes
 // W(t_x, t_y, t_z) are evaluated once per particle for the distinct cut positions and reused.
+// On a grid one cell deep, the small-sphere path runs over runs of particles without branching
+// on each (exact_overlap_planar.hpp), to the same bits.
 // Tested in tests/unit/voidage/transfer_weights_test.cpp (partition of unity, volume
 // conservation with wrap and walls, agreement with sphere_box_overlap, fast-path equivalence).
 #pragma once
 
+#include <fluidbed/voidage/exact_overlap_planar.hpp>
 #include <fluidbed/voidage/sphere_cell_overlap.hpp>
 #include <fluidbed/voidage/transfer_weights.hpp>
 
@@ -29,6 +32,7 @@ struct ExactOverlap {
     bool inside_one_cell_shortcut = true;  // weight 1 without computation for a sphere inside one cell
     bool cut_single_cell_axes = false;     // true: also cut by the two faces of a one-cell axis
     bool small_sphere_path = true;         // fixed-size path for spheres crossing <= 1 face per axis
+    bool planar_batch = true;              // one-cell-deep grid: the same weights over runs (exact_overlap_planar.hpp)
     void validate() const {}
   };
   ExactOverlap() = default;
@@ -43,6 +47,13 @@ struct ExactOverlap {
   void build_range(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius, Index begin, Index end,
                    TransferWeights& out) const {
     Scratch scratch;
+    if (params.planar_batch && params.small_sphere_path && params.inside_one_cell_shortcut &&
+        !params.cut_single_cell_axes && detail::PlanarOverlapBatch::applies(grid)) {
+      detail::PlanarOverlapBatch batch;
+      batch.build(grid, position, radius, begin, end, out,
+                  [&](Index p) { build_one(grid, position.col(p), radius(p), p, scratch, out); });
+      return;
+    }
     for (Index p = begin; p < end; ++p) build_one(grid, position.col(p), radius(p), p, scratch, out);
   }
 

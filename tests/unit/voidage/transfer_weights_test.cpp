@@ -293,6 +293,54 @@ TEST_CASE("ExactOverlap: periodic images, walls and fast paths", "[voidage]") {
   }
 }
 
+TEST_CASE("ExactOverlap: the planar batch gives the scalar path's weights bit for bit", "[voidage]") {
+  // The batch (exact_overlap_planar.hpp) does build_small's arithmetic in the same order with
+  // the skipped terms as exact zeros, so only exact equality is right. Spheres up to 0.3 mm
+  // across in cells of 0.45 x 0.6 mm cross at most one face per axis; up to 0.5 mm they may
+  // span three cells (handed to the scalar path); centres up to 0.6 R outside the walls.
+  ExactOverlap::Params scalar_params;
+  scalar_params.planar_batch = false;
+  struct Case {
+    const char* name;
+    std::array<Index, 3> cells;
+    std::array<bool, 3> periodic;
+    double rmax;
+  };
+  const Case cases[] = {{"bounded 12 x 10", {12, 10, 1}, {false, false, false}, 150e-6},
+                        {"x periodic", {12, 10, 1}, {true, false, false}, 150e-6},
+                        {"one cell wide, periodic (the quick column)", {1, 10, 1}, {true, false, false}, 150e-6},
+                        {"one cell wide, bounded", {1, 10, 1}, {false, false, true}, 150e-6},
+                        {"wide spheres among small ones", {12, 10, 1}, {true, false, false}, 250e-6}};
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const Grid g = make_grid(c.cells, Vec3(0.45e-3, 0.6e-3, 1.25e-3), c.periodic);
+    Matrix3X x;
+    ArrayX r;
+    random_spheres(g, 3001, 40e-6, c.rmax, 0.6, 31, x, r);  // 3001: runs of 128 and a partial one
+    for (Index p = 0; p < 50 && c.cells[0] >= 3; ++p)  // centres on faces
+      x(0, p) = g.origin[0] + 0.45e-3 * real(p % 3);
+    TransferWeights batch, scalar;
+    ExactOverlap{}.build(g, x, r, batch);
+    ExactOverlap(scalar_params).build(g, x, r, scalar);
+    CHECK(batch.offsets == scalar.offsets);
+    CHECK(batch.cells == scalar.cells);
+    CHECK(batch.weights == scalar.weights);
+    check_partition(batch, x.cols(), g.cell_count());
+  }
+  SECTION("a bad particle in a run raises the scalar path's error") {
+    const Grid g = make_grid({12, 10, 1}, Vec3(0.45e-3, 0.6e-3, 1.25e-3));
+    Matrix3X x;
+    ArrayX r;
+    random_spheres(g, 300, 70e-6, 80e-6, 0.0, 32, x, r);
+    TransferWeights w;
+    x(2, 200) = g.origin[2] - 1e-3;  // off the bounded depth
+    CHECK_THROWS_AS(ExactOverlap{}.build(g, x, r, w), RunAborted);
+    x(2, 200) = g.origin[2] + 0.5e-3;
+    x(1, 140) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(ExactOverlap{}.build(g, x, r, w), Catch::Contains("particle 140"));
+  }
+}
+
 TEST_CASE("Centroid puts the volume in the centre's cell", "[voidage]") {
   const Grid g = make_grid({4, 4, 4}, Vec3(1e-3, 1e-3, 1e-3), {false, true, false});
   Matrix3X x(3, 3);
