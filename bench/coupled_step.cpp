@@ -17,6 +17,8 @@
 //    without --input the bed builder settles --particles from scratch (small runs only: 1.1e5
 //    from scratch takes ~2 h). Such a bed is still settling and rebuilds its lists every few
 //    steps, which inflates the DEM step.
+// --fused 0 runs the drag + pressure force pass as a pass of its own (CoupledScene::Params::
+// fused_force_pass), not inside the particle integration, so that the parts time it apart.
 // The parts also give the ratio without rebuilds and at a chosen rebuild interval. The bed is
 // cached in --state (read if present, whichever --bed). Prints figures and a final JSON line;
 // never fails on time.
@@ -106,7 +108,7 @@ io::ParticleStateFile fluidized_columns(const scene::SoundWaveConfig& wide, Inde
 
 // SoundWaveBed::make_scene with voidage_every set and the inlet at its target from the start.
 std::unique_ptr<scene::SoundWaveBed<>::Scene> make_scene(const scene::SoundWaveBed<>& study, const particles::ParticleStore& store,
-                                                         long long voidage_every, long long drag_every) {
+                                                         long long voidage_every, long long drag_every, bool fused) {
   using Scene = scene::SoundWaveBed<>::Scene;
   const scene::SoundWaveConfig& config = study.config();
   particles::MaterialTable table;
@@ -120,6 +122,7 @@ std::unique_ptr<scene::SoundWaveBed<>::Scene> make_scene(const scene::SoundWaveB
   params.viscosity = config.viscosity;
   params.voidage_every = static_cast<int>(voidage_every);
   params.drag_every = static_cast<int>(drag_every);
+  params.fused_force_pass = fused;
   fluid::Boundaries bc;
   if (config.periodic_x)
     bc.set_axis(0, fluid::Periodic{});
@@ -162,6 +165,7 @@ int main(int argc, char** argv) {
   opt.add_int("block", 20, "steps per timed block; DEM-only and coupled blocks alternate", 1);
   opt.add_int("rebuild_every", 50, "force a neighbour-list rebuild every k timed steps (0: only when needed)", 0);
   opt.add_int("wall_parts", 1, "time the parts in wall time (1) or in process CPU time (0)", 0, 1);
+  opt.add_int("fused", 1, "the force pass inside the particle advance (1) or a pass of its own (0)", 0, 1);
   try {
     if (!opt.parse(argc, argv)) {
       std::printf("%s", opt.help().c_str());
@@ -223,7 +227,8 @@ int main(int argc, char** argv) {
     dem_params.threads = static_cast<int>(opt.integer("threads"));
     scene::DemEngine<scene::SoundWaveRecipe> dem(store, table, study.domain(), dem_params);
     // Coupled: the sound-wave bed's scene, inlet at its target from the start.
-    auto scene = make_scene(study, store, opt.integer("voidage_every"), opt.integer("drag_every"));
+    const bool fused = opt.integer("fused") != 0;
+    auto scene = make_scene(study, store, opt.integer("voidage_every"), opt.integer("drag_every"), fused);
     for (long long s = 0; s < opt.integer("warmup"); ++s) {
       dem.step();
       scene->step();
@@ -270,9 +275,9 @@ int main(int argc, char** argv) {
                           {"voidage weights + eps", times.voidage},
                           {"gas rates at t_n", times.gas_rates},
                           {"contacts", times.contacts},
-                          {"drag + pressure forces", times.interphase_forces},
+                          {fused ? "drag law, gather (before the pass)" : "drag + pressure forces", times.interphase_forces},
                           {"gas sub-steps", times.gas_advance},
-                          {"particle integration", times.finish}};
+                          {fused ? "force pass + particle integration" : "particle integration", times.finish}};
     std::printf("particles %lld, cells %lld x %lld, gas sub-steps %d, voidage every %lld, drag every %lld, %lld steps, %lld list rebuilds, "
                 "%.2f contacts/particle (DEM only: %.2f)\n",
                 (long long)n, (long long)config.cells_x, (long long)config.cells_y, scene->gas_substeps(),
@@ -291,6 +296,9 @@ int main(int argc, char** argv) {
     const double plain_dem = (plain_steps > 0 ? times.begin / double(plain_steps) : 0.0) + (times.contacts + times.finish) / double(steps);
     const double coupling_part = (times.total() - dem_part) / double(steps);
     auto ratio_at = [&](double every) { const double dem_step = plain_dem + (every > 0 ? rebuild_cost / every : 0.0); return (dem_step + coupling_part) / dem_step; };
+    if (fused)
+      std::printf("(--fused 1: the force pass runs inside the particle integration, which the parts count as DEM, so the "
+                  "ratios from the parts below are too low; --fused 0 times it apart)\n");
     std::printf("from the parts (%s): DEM step without a rebuild %.3f ms, coupling %.3f ms/step, rebuild %.3f ms: ratio %.2f without rebuilds, "
                 "%.2f with a rebuild every 50 steps, %.2f every 10\n", times.wall_clock ? "wall" : "CPU", 1e3 * plain_dem, 1e3 * coupling_part,
                 1e3 * rebuild_cost, ratio_at(0), ratio_at(50), ratio_at(10));

@@ -40,6 +40,21 @@ CoupledResult coupled_run(int threads, std::uint64_t seed, int steps) {
   return {scene->particles(), scene->gas().conserved()};
 }
 
+// The force pass run block by block inside the particle advance against the two-pass step:
+// the same arithmetic in the same order, so only exact equality is right. Held weights and
+// drag coefficients (every 3rd step), so fresh, held and reused-plan steps all occur.
+CoupledResult coupled_run_pass(int threads, bool fused, int steps) {
+  CoupledSetup setup(threads > 1 ? 4000 : 600, 3);
+  setup.threads = threads;
+  setup.voidage_every = 3;
+  setup.drag_every = 3;
+  setup.fused_force_pass = fused;
+  auto scene = setup.make(setup.initial);
+  for (int s = 0; s < steps; ++s) scene->step();
+  REQUIRE(scene->interphase_forces().reaction_blocks().blocks() > (threads > 1 ? 4 : 1));
+  return {scene->particles(), scene->gas().conserved()};
+}
+
 void check_dem(int threads) {
   const auto a = dem_run(threads, 11, 80);
   const auto b = dem_run(threads, 11, 80);
@@ -73,4 +88,15 @@ TEST_CASE("CoupledScene runs are bit-identical for the same seed, one chunk", "[
 
 TEST_CASE("CoupledScene runs are bit-identical for the same seed, two OpenMP chunks", "[physics][determinism]") {
   check_coupled(2);
+}
+
+TEST_CASE("CoupledScene: the fused force pass gives the two-pass step's bits", "[physics][determinism]") {
+  for (int threads : {1, 2}) {
+    INFO("threads " << threads);
+    const auto fused = coupled_run_pass(threads, true, 60);
+    const auto two_pass = coupled_run_pass(threads, false, 60);
+    CHECK(same_particles(fused.particles, two_pass.particles));
+    CHECK(same_bits(fused.particles.force, two_pass.particles.force));
+    CHECK(same_bits(fused.gas, two_pass.gas));
+  }
 }

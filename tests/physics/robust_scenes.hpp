@@ -95,6 +95,7 @@ struct CoupledSetup {
   int threads = 1;
   real skin = 0.0;      // > 0: the DEM's list skin instead of the driver's
   int sort_every = -1;  // >= 0: the DEM's sort_every_rebuilds instead of the driver's
+  bool fused_force_pass = true;
   explicit CoupledSetup(Index count = 600, std::uint64_t seed = 1) {
     config.particles = count;
     config.cells_x = 2;  // two cells across (the quick default is one)
@@ -120,6 +121,7 @@ struct CoupledSetup {
     params.voidage_every = voidage_every;
     params.drag_every = drag_every;
     params.dem.threads = threads;
+    params.fused_force_pass = fused_force_pass;
     if (skin > 0.0) params.dem.skin = skin;
     if (sort_every >= 0) params.dem.sort_every_rebuilds = sort_every;
     fluid::Boundaries bc;

@@ -112,6 +112,50 @@ class InterphaseForces {
   void apply(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
              const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density,
              ParticleCouplingParts* parts = nullptr, int threads = 1, bool same_weights = false) const {
+    const ForcePass pass = begin_apply(weights, gas, particle_velocity, radius, particle_force, cell_force_density,
+                                       threads, same_weights, parts);
+    run_force_pass(pass);
+    end_force_pass(cell_force_density);
+    if (parts) {
+      parts->voidage = voidage_;
+      parts->reynolds = reynolds_;
+      parts->drag_coefficient = coefficient_;
+      const Index n = weights.particle_count();
+      for (Index p = 0; p < n; ++p) {  // the force pass's f_pressure again (diagnostics only)
+        Vec3 grad_p = Vec3::Zero();
+        for (Index k = weights.begin(p); k < weights.end(p); ++k) grad_p += weights.weight(k) * gas.pressure_gradient->col(weights.cell(k));
+        const real d = 2.0 * radius(p);
+        parts->pressure_gradient.col(p) = -((pi / 6.0) * d * d * d) * grad_p;
+      }
+    }
+  }
+
+  // The force pass's inputs and outputs (views; see force_block()).
+  struct ForcePass {
+    const Index* offset = nullptr;
+    const Index* cell = nullptr;
+    const real* weight = nullptr;
+    const real* u_c = nullptr;
+    const real* grad_p_c = nullptr;
+    const real* v = nullptr;
+    const real* r = nullptr;
+    const real* coefficient = nullptr;
+    real* force = nullptr;
+    real* drag = nullptr;  // f_drag per particle (diagnostics) when not null
+    real inv_cell_volume = 0.0;
+    int team = 1;
+  };
+
+  // apply() and apply_held() with the force pass left to the caller, to run block by block in a
+  // pass of its own (CoupledScene runs each block just before the integrator advances it, while
+  // the block's forces and velocities are in cache). begin_*() does everything before the force
+  // pass; then force_block(pass, b) runs once for each b < reaction_blocks().blocks(), in any
+  // order, on any thread; then end_force_pass() adds the reaction to cell_force_density. The
+  // same bits as apply() / apply_held(). The arrays must stay as they are until the end.
+  ForcePass begin_apply(const voidage::TransferWeights& weights, const GasAtCells& gas,
+                        const Matrix3X& particle_velocity, const ArrayX& radius, Matrix3X& particle_force,
+                        Matrix3X& cell_force_density, int threads = 1, bool same_weights = false,
+                        ParticleCouplingParts* parts = nullptr) const {
     check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density);
     const Index n = weights.particle_count();
     if (parts) parts->resize(n);
@@ -198,19 +242,7 @@ class InterphaseForces {
     }
     const int team = parallel ? threads : 1;
     if (!same_weights || !reaction_.plans(weights, gas.cell_count())) reaction_.plan(weights, gas.cell_count(), team);
-    held_forces(weights, gas, particle_velocity, radius, particle_force, cell_force_density, team,
-                parts ? &parts->drag : nullptr);
-    if (parts) {
-      parts->voidage = voidage_;
-      parts->reynolds = reynolds_;
-      parts->drag_coefficient = coefficient_;
-      for (Index p = 0; p < n; ++p) {  // held_forces()'s f_pressure again (diagnostics only)
-        Vec3 grad_p = Vec3::Zero();
-        for (Index k = weights.begin(p); k < weights.end(p); ++k) grad_p += weights.weight(k) * gas.pressure_gradient->col(weights.cell(k));
-        const real d = 2.0 * radius(p);
-        parts->pressure_gradient.col(p) = -((pi / 6.0) * d * d * d) * grad_p;
-      }
-    }
+    return force_pass(weights, gas, particle_velocity, radius, particle_force, team, parts ? &parts->drag : nullptr);
   }
 
   // The same forces with the drag coefficients K_p = 3 pi mu d eps_p F(eps_p, Re_p) of the last
@@ -222,19 +254,78 @@ class InterphaseForces {
   // with weights_changed() called: their plan is then made again.
   void apply_held(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
                   const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density, int threads = 1) const {
+    run_force_pass(begin_apply_held(weights, gas, particle_velocity, radius, particle_force, cell_force_density, threads));
+    end_force_pass(cell_force_density);
+  }
+  ForcePass begin_apply_held(const voidage::TransferWeights& weights, const GasAtCells& gas,
+                             const Matrix3X& particle_velocity, const ArrayX& radius, Matrix3X& particle_force,
+                             Matrix3X& cell_force_density, int threads = 1) const {
     const Index n = weights.particle_count();
-    if (coefficient_.size() != n || n == 0) {
-      apply(weights, gas, particle_velocity, radius, particle_force, cell_force_density, nullptr, threads);
-      return;
-    }
+    if (coefficient_.size() != n || n == 0)
+      return begin_apply(weights, gas, particle_velocity, radius, particle_force, cell_force_density, threads);
     // Weights the reaction plan was made from were checked then, and are unchanged (whoever
     // changes them calls weights_changed()): their cells are not scanned again every step.
     const bool planned = reaction_.plans(weights, gas.cell_count());
     check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density, !planned);
     const int team = threads > 1 && n >= parallel_threshold ? threads : 1;
     if (!planned) reaction_.plan(weights, gas.cell_count(), team);
-    held_forces(weights, gas, particle_velocity, radius, particle_force, cell_force_density, team);
+    return force_pass(weights, gas, particle_velocity, radius, particle_force, team);
   }
+  // Block b of the force pass: f_drag = K_p (u_p - v_p) and f_pressure = -V_p grad p_p from the
+  // gather, added to particle_force as one sum, and -w_pc f_drag / V_cell summed in particle
+  // order into the block's own buffer. Raw pointers, the written ones __restrict, and the sums in
+  // named scalars: through the Eigen objects the data pointers were reloaded after every store
+  // (0.93 -> 0.81 ms at 109,000 particles, bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
+  void force_block(const ForcePass& pass, Index b) const {
+    const Index* __restrict offset = pass.offset;
+    const Index* __restrict cell = pass.cell;
+    const real* __restrict weight = pass.weight;
+    const real* __restrict u_c = pass.u_c;
+    const real* __restrict grad_p_c = pass.grad_p_c;
+    const real* __restrict v = pass.v;
+    const real* __restrict r = pass.r;
+    const real* __restrict coefficient = pass.coefficient;
+    real* __restrict force = pass.force;
+    real* __restrict drag_out = pass.drag;
+    const real inv_cell_volume = pass.inv_cell_volume;
+    real* __restrict sum = reaction_.zeroed_buffer(b);  // 3 per cell from cell `low` on
+    const Index low = reaction_.low_cell(b);
+    for (Index p = reaction_.begin(b); p < reaction_.end(b); ++p) {
+      real ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0;  // u and grad p at the particle
+      for (Index k = offset[p]; k < offset[p + 1]; ++k) {
+        const real* u = u_c + 3 * cell[k];
+        const real* g = grad_p_c + 3 * cell[k];
+        const real w = weight[k];
+        ux += w * u[0];
+        uy += w * u[1];
+        uz += w * u[2];
+        gx += w * g[0];
+        gy += w * g[1];
+        gz += w * g[2];
+      }
+      const real d = 2.0 * r[p];
+      const real volume = (pi / 6.0) * d * d * d;
+      const real* vp = v + 3 * p;
+      const real fx = coefficient[p] * (ux - vp[0]), fy = coefficient[p] * (uy - vp[1]), fz = coefficient[p] * (uz - vp[2]);
+      force[3 * p] += fx + -volume * gx;
+      force[3 * p + 1] += fy + -volume * gy;
+      force[3 * p + 2] += fz + -volume * gz;
+      for (Index k = offset[p]; k < offset[p + 1]; ++k) {
+        const real share = weight[k] * inv_cell_volume;
+        real* s = sum + 3 * (cell[k] - low);
+        s[0] -= share * fx;
+        s[1] -= share * fy;
+        s[2] -= share * fz;
+      }
+      if (drag_out) {
+        drag_out[3 * p] = fx;
+        drag_out[3 * p + 1] = fy;
+        drag_out[3 * p + 2] = fz;
+      }
+    }
+  }
+  // The blocks' reaction sums into cell_force_density, in block order.
+  void end_force_pass(Matrix3X& cell_force_density) const { reaction_.add_to(cell_force_density.data()); }
 
   // The weights were changed in place since the last apply() (CoupledScene::update_voidage):
   // apply(same_weights) and apply_held() plan them again.
@@ -253,70 +344,33 @@ class InterphaseForces {
   static constexpr Index batch_run = 512;
 
  private:
-  // f_drag = K_p (u_p - v_p) and f_pressure = -V_p grad p_p from the gather, added to
-  // particle_force as one sum, and -w_pc f_drag / V_cell summed into the particle's block's
-  // buffer, then the buffers into cell_force_density (the plan must be current). `drag`: f_drag
-  // per particle too (diagnostics). Raw pointers, the written ones __restrict, and the sums in
-  // named scalars: through the Eigen objects the data pointers were reloaded after every store
-  // (0.93 -> 0.81 ms at 109,000 particles, bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
-  void held_forces(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
-                   const ArrayX& radius, Matrix3X& particle_force, Matrix3X& cell_force_density, int team,
-                   Matrix3X* drag = nullptr) const {
+  // The force pass over the blocks of the plan (which must be current) on `team` threads.
+  ForcePass force_pass(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,
+                       const ArrayX& radius, Matrix3X& particle_force, int team, Matrix3X* drag = nullptr) const {
     if (drag) drag->resize(3, weights.particle_count());
-    const Index* __restrict offset = weights.offsets.data();
-    const Index* __restrict cell = weights.cells.data();
-    const real* __restrict weight = weights.weights.data();
-    const real* __restrict u_c = gas.velocity->data();
-    const real* __restrict grad_p_c = gas.pressure_gradient->data();
-    const real* __restrict v = particle_velocity.data();
-    const real* __restrict r = radius.data();
-    const real* __restrict coefficient = coefficient_.data();
-    real* __restrict force = particle_force.data();
-    real* __restrict drag_out = drag ? drag->data() : nullptr;
-    const real inv_cell_volume = 1.0 / gas.cell_volume;
+    ForcePass pass;
+    pass.offset = weights.offsets.data();
+    pass.cell = weights.cells.data();
+    pass.weight = weights.weights.data();
+    pass.u_c = gas.velocity->data();
+    pass.grad_p_c = gas.pressure_gradient->data();
+    pass.v = particle_velocity.data();
+    pass.r = radius.data();
+    pass.coefficient = coefficient_.data();
+    pass.force = particle_force.data();
+    pass.drag = drag ? drag->data() : nullptr;
+    pass.inv_cell_volume = 1.0 / gas.cell_volume;
+    pass.team = team;
+    return pass;
+  }
+  void run_force_pass(const ForcePass& pass) const {
     const Index blocks = reaction_.blocks();
+    const int team = pass.team;
     (void)team;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
 #endif
-    for (Index b = 0; b < blocks; ++b) {
-      real* __restrict sum = reaction_.zeroed_buffer(b);  // 3 per cell from cell `low` on
-      const Index low = reaction_.low_cell(b);
-      for (Index p = reaction_.begin(b); p < reaction_.end(b); ++p) {
-        real ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0;  // u and grad p at the particle
-        for (Index k = offset[p]; k < offset[p + 1]; ++k) {
-          const real* u = u_c + 3 * cell[k];
-          const real* g = grad_p_c + 3 * cell[k];
-          const real w = weight[k];
-          ux += w * u[0];
-          uy += w * u[1];
-          uz += w * u[2];
-          gx += w * g[0];
-          gy += w * g[1];
-          gz += w * g[2];
-        }
-        const real d = 2.0 * r[p];
-        const real volume = (pi / 6.0) * d * d * d;
-        const real* vp = v + 3 * p;
-        const real fx = coefficient[p] * (ux - vp[0]), fy = coefficient[p] * (uy - vp[1]), fz = coefficient[p] * (uz - vp[2]);
-        force[3 * p] += fx + -volume * gx;
-        force[3 * p + 1] += fy + -volume * gy;
-        force[3 * p + 2] += fz + -volume * gz;
-        for (Index k = offset[p]; k < offset[p + 1]; ++k) {
-          const real share = weight[k] * inv_cell_volume;
-          real* s = sum + 3 * (cell[k] - low);
-          s[0] -= share * fx;
-          s[1] -= share * fy;
-          s[2] -= share * fz;
-        }
-        if (drag_out) {
-          drag_out[3 * p] = fx;
-          drag_out[3 * p + 1] = fy;
-          drag_out[3 * p + 2] = fz;
-        }
-      }
-    }
-    reaction_.add_to(cell_force_density.data());
+    for (Index b = 0; b < blocks; ++b) force_block(pass, b);
   }
 
   static void check_inputs(const voidage::TransferWeights& weights, const GasAtCells& gas, const Matrix3X& particle_velocity,

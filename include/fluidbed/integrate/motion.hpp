@@ -104,6 +104,59 @@ class MultistepMotion {
     velocity_.end_pass();
     if (spin) spin_.end_pass();
   }
+  // after_forces_fused over the caller's blocks of particles (blocks.blocks(), blocks.begin(b),
+  // blocks.end(b): consecutive ranges covering all particles), in an OpenMP loop over the
+  // blocks: `before_block(b)` (which may add to the block's forces) and then the block's advance.
+  // The same arithmetic per value, so the same bits as before_block on every block followed by
+  // after_forces_fused.
+  template <class Blocks, class BeforeBlock>
+  void after_forces_blocks(real* x, real* v, const real* force, const real* inverse_mass, real* w, const real* torque,
+                           const real* inverse_inertia, Index values, real dt, int threads, const Blocks& blocks,
+                           BeforeBlock&& before_block) {
+    const bool spin = w != nullptr;
+    if (position_.history_depth() != velocity_.history_depth() ||
+        (spin && spin_.history_depth() != position_.history_depth())) {
+      for (Index b = 0; b < blocks.blocks(); ++b) before_block(b);
+      after_forces_fused(x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
+      return;
+    }
+    const Pass px = position_.begin_pass(dt), pv = velocity_.begin_pass(dt);
+    const Pass pw = spin ? spin_.begin_pass(dt) : Pass{};
+    auto run = [&](auto used) {
+      constexpr int Used = decltype(used)::value;
+      const Index count = blocks.blocks();
+      (void)threads;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+#endif
+      for (Index b = 0; b < count; ++b) {
+        before_block(b);
+        if (spin)
+          advance_particles<Used, true>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia,
+                                        blocks.begin(b), blocks.end(b), dt);
+        else
+          advance_particles<Used, false>(px, pv, px, x, v, force, inverse_mass, w, torque, inverse_inertia,
+                                         blocks.begin(b), blocks.end(b), dt);
+      }
+    };
+    switch (px.used) {
+      case 1:
+        run(std::integral_constant<int, 1>{});
+        break;
+      case 2:
+        if constexpr (Order >= 2) run(std::integral_constant<int, 2>{});
+        break;
+      case 3:
+        if constexpr (Order >= 3) run(std::integral_constant<int, 3>{});
+        break;
+      default:
+        if constexpr (Order >= 4) run(std::integral_constant<int, 4>{});
+        break;
+    }
+    position_.end_pass();
+    velocity_.end_pass();
+    if (spin) spin_.end_pass();
+  }
   // First-order block (angular velocity from angular acceleration), same scheme.
   void spin_before_forces(real*, const real*, Index, real) {}
   void spin_after_forces(real* w, const real* alpha, Index, real dt) { spin_.advance(w, alpha, dt); }

@@ -13,6 +13,9 @@
 //      particles: AB3 advance  (t_{n+1})
 // Step 5's first rates are step 3's with the reaction added (GasSolver::step_reusing_rates: the
 // same bits as evaluating them again), so step 3 costs no extra gas-rate evaluation.
+// Step 4's force pass runs block by block inside step 5's particle advance (Params::
+// fused_force_pass; DemEngine::finish_step_blocks), each block just before it is advanced, and
+// the gas then advances with the reaction: the same bits, one pass over the particles fewer.
 // The recipe adds to a DEM recipe: `gas_solver`, `drag_law`, `voidage_scheme`.
 // set_timer() turns on a time breakdown of the step, CPU or wall (bench/coupled_step.cpp).
 // Tested in tests/physics/{pressure_partition,fluidization_curve,sound_wave_pipeline}_test.cpp.
@@ -43,9 +46,9 @@ struct CoupledStepTimes {
   double voidage = 0.0;            // transfer weights + eps (steps that update them)
   double gas_rates = 0.0;          // gas rates at t_n (pressure gradient for the particles)
   double contacts = 0.0;           // particle-particle and wall contacts
-  double interphase_forces = 0.0;  // drag + pressure forces, drag reaction
-  double gas_advance = 0.0;        // the gas sub-steps (rates + AB3 each)
-  double finish = 0.0;             // particle accelerations, AB3, wrap, checks
+  double interphase_forces = 0.0;  // drag + pressure forces, drag reaction (fused: all but the force pass)
+  double gas_advance = 0.0;        // the gas sub-steps (rates + AB3 each; fused: + the run guard)
+  double finish = 0.0;             // particle accelerations, AB3, wrap, checks (fused: + the force pass)
   long long steps = 0;
   double total() const {
     return begin + begin_rebuild + voidage + gas_rates + contacts + interphase_forces + gas_advance + finish;
@@ -78,6 +81,8 @@ class CoupledScene {
     real gas_speed_margin = 1.6;         // sub-steps sized for |u| + a up to this x the state's at
                                          // the first step (a lift or a burst accelerates the gas)
     voidage::VoidageFieldParams voidage{};  // floor of eps (over-packing is counted)
+    bool fused_force_pass = true;        // run step 4's force pass block by block inside step 5's
+                                         // particle advance (the same bits; false: two passes)
     DragDtGuard drag_dt_guard{};         // first step: dt against the explicit drag relaxation limit
     CoupledRunGuard run_guard{};         // every few steps: NaN, gas density, eps bounds, speeds
     void validate() const {
@@ -136,24 +141,40 @@ class CoupledScene {
     at_cells.cell_volume = gas_.grid().cell_volume();
     cell_force_.setZero();
     auto& p = dem_.particles();
-    if (new_weights || dem_.step_count() % params_.drag_every == 0)
-      forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks(),
-                    !new_weights);
-    else
-      forces_.apply_held(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, dem_.force_chunks());
-    gas_.external_force_density() = cell_force_;
-    clock.lap(&CoupledStepTimes::interphase_forces);
-    if (substeps_ == 0) {  // first step: the caller has set the gas state by now
-      choose_substeps();
-      check_coupled_dt(*this, params_.drag_dt_guard);
+    const bool evaluate_drag = new_weights || dem_.step_count() % params_.drag_every == 0;
+    if (params_.fused_force_pass && substeps_ != 0) {
+      // The force pass block by block just before the integrator advances each block, while
+      // its forces and velocities are in cache; then the gas, which reads only the reaction.
+      const auto pass = evaluate_drag ? forces_.begin_apply(weights_, at_cells, p.velocity, p.radius, p.force,
+                                                            cell_force_, dem_.force_chunks(), !new_weights)
+                                      : forces_.begin_apply_held(weights_, at_cells, p.velocity, p.radius, p.force,
+                                                                 cell_force_, dem_.force_chunks());
+      clock.lap(&CoupledStepTimes::interphase_forces);
+      dem_.finish_step_blocks(forces_.reaction_blocks(), [&](Index b) { forces_.force_block(pass, b); });
+      forces_.end_force_pass(cell_force_);
+      gas_.external_force_density() = cell_force_;
+      clock.lap(&CoupledStepTimes::finish);
+      advance_gas(dt);
+      guard_coupled_step(*this, params_.run_guard);
+      clock.lap(&CoupledStepTimes::gas_advance);
+    } else {
+      if (evaluate_drag)
+        forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks(),
+                      !new_weights);
+      else
+        forces_.apply_held(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, dem_.force_chunks());
+      gas_.external_force_density() = cell_force_;
+      clock.lap(&CoupledStepTimes::interphase_forces);
+      if (substeps_ == 0) {  // first step: the caller has set the gas state by now
+        choose_substeps();
+        check_coupled_dt(*this, params_.drag_dt_guard);
+      }
+      advance_gas(dt);
+      clock.lap(&CoupledStepTimes::gas_advance);
+      dem_.finish_step();
+      guard_coupled_step(*this, params_.run_guard);
+      clock.lap(&CoupledStepTimes::finish);
     }
-    const real gas_dt = dt / real(substeps_);
-    gas_.step_reusing_rates(gas_dt);  // its first rates: step 3's, with the reaction added
-    for (int k = 1; k < substeps_; ++k) gas_.step(gas_dt);
-    clock.lap(&CoupledStepTimes::gas_advance);
-    dem_.finish_step();
-    guard_coupled_step(*this, params_.run_guard);
-    clock.lap(&CoupledStepTimes::finish);
     if (timer_) ++timer_->steps;
   }
 
@@ -263,9 +284,17 @@ class CoupledScene {
   const voidage::VoidageReport& voidage_report() const { return report_; }
   const voidage::TransferWeights& weights() const { return weights_; }
   const Matrix3X& cell_force_density() const { return cell_force_; }
+  const coupling::InterphaseForces<DragLaw>& interphase_forces() const { return forces_; }
   const Params& params() const { return params_; }
 
  private:
+  // Step 5's gas part: sub-steps of dt / gas_substeps, the first reusing step 3's rates.
+  void advance_gas(real dt) {
+    const real gas_dt = dt / real(substeps_);
+    gas_.step_reusing_rates(gas_dt);  // its first rates: step 3's, with the reaction added
+    for (int k = 1; k < substeps_; ++k) gas_.step(gas_dt);
+  }
+
   void choose_substeps() {
     if (params_.gas_substeps > 0) {
       substeps_ = params_.gas_substeps;

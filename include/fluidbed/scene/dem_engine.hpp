@@ -227,9 +227,26 @@ class DemEngine {
       if constexpr (integrates_rotation)
         motion_.spin_after_forces(store_.angular_velocity.data(), angular_acceleration_.data(), n3, params_.dt);
     }
-    domain_.wrap(store_.position);
-    ++step_;
-    if (params_.check_every_steps > 0 && step_ % params_.check_every_steps == 0) check_state();
+    complete_step();
+  }
+  // finish_step() with `before_block(b)` run on each of the caller's blocks of particles
+  // (blocks(), begin(b), end(b): consecutive ranges covering them all) just before the integrator
+  // advances the block, on the integrator's threads (CoupledScene adds the coupling forces so,
+  // while the block's forces and velocities are still in cache). The same bits as running every
+  // before_block and then finish_step(), which is what a motion without the fused pass does.
+  template <class Blocks, class BeforeBlock>
+  void finish_step_blocks(const Blocks& blocks, BeforeBlock&& before_block) {
+    if constexpr (rates_from_forces && detail::HasFusedAdvance<Motion>::value) {
+      motion_.after_forces_blocks(store_.position.data(), store_.velocity.data(), store_.force.data(),
+                                  store_.inverse_mass.data(), integrates_rotation ? store_.angular_velocity.data() : nullptr,
+                                  integrates_rotation ? store_.torque.data() : nullptr,
+                                  integrates_rotation ? store_.inverse_inertia.data() : nullptr, 3 * store_.size(),
+                                  params_.dt, chunk_count(), blocks, before_block);
+      complete_step();
+    } else {
+      for (Index b = 0; b < blocks.blocks(); ++b) before_block(b);
+      finish_step();
+    }
   }
 
   // Aborts with step, particle id and quantity on NaN/Inf, runaway speed or a particle outside the box.
@@ -475,6 +492,13 @@ class DemEngine {
   }
 
  private:
+  // Periodic wrap, the step count, the state check (the end of finish_step()).
+  void complete_step() {
+    domain_.wrap(store_.position);
+    ++step_;
+    if (params_.check_every_steps > 0 && step_ % params_.check_every_steps == 0) check_state();
+  }
+
   // The particle store's blocks of a checkpoint, in a fixed order (Store: const or not).
   template <class Store, class Visit>
   static void particle_blocks(Store& p, Visit&& visit) {
