@@ -22,6 +22,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace fluidbed::voidage {
@@ -49,9 +50,10 @@ struct ExactOverlap {
     Scratch scratch;
     if (params.planar_batch && params.small_sphere_path && params.inside_one_cell_shortcut &&
         !params.cut_single_cell_axes && detail::PlanarOverlapBatch::applies(grid)) {
-      detail::PlanarOverlapBatch batch;
-      batch.build(grid, position, radius, begin, end, out,
-                  [&](Index p) { build_one(grid, position.col(p), radius(p), p, scratch, out); });
+      // On the heap: its run arrays are about 50 KB, too much for a small thread stack.
+      const std::unique_ptr<detail::PlanarOverlapBatch> batch(new detail::PlanarOverlapBatch);
+      batch->build(grid, position, radius, begin, end, out,
+                   [&](Index p) { build_one(grid, position.col(p), radius(p), p, scratch, out); });
       return;
     }
     for (Index p = begin; p < end; ++p) build_one(grid, position.col(p), radius(p), p, scratch, out);
