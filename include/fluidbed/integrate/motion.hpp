@@ -116,7 +116,11 @@ class MultistepMotion {
     const bool spin = w != nullptr;
     if (position_.history_depth() != velocity_.history_depth() ||
         (spin && spin_.history_depth() != position_.history_depth())) {
-      for (Index b = 0; b < blocks.blocks(); ++b) before_block(b);
+      const Index count = blocks.blocks();
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+#endif
+      for (Index b = 0; b < count; ++b) before_block(b);
       after_forces_fused(x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
       return;
     }

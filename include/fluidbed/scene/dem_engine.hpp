@@ -62,7 +62,8 @@ struct RatesFromForces : std::false_type {};
 template <class Motion>
 struct RatesFromForces<Motion, std::void_t<decltype(Motion::rates_from_forces)>>
     : std::bool_constant<Motion::rates_from_forces> {};
-// Motion::after_forces_fused (one threaded pass for x, v and w), false where not declared.
+// Motion::after_forces_fused (one threaded pass for x, v and w), false where not declared. A motion
+// that has it also has after_forces_blocks (the same pass over given blocks; finish_step_blocks).
 template <class Motion, class = void>
 struct HasFusedAdvance : std::false_type {};
 template <class Motion>
@@ -244,7 +245,13 @@ class DemEngine {
                                   params_.dt, chunk_count(), blocks, before_block);
       complete_step();
     } else {
-      for (Index b = 0; b < blocks.blocks(); ++b) before_block(b);
+      const Index count = blocks.blocks();
+      const int team = chunk_count();
+      (void)team;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
+#endif
+      for (Index b = 0; b < count; ++b) before_block(b);
       finish_step();
     }
   }

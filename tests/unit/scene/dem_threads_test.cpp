@@ -139,3 +139,57 @@ TEST_CASE("the pair kernel's lookahead prefetch changes no value", "[scene][thre
   }
   CHECK_THROWS_WITH(run<scene::PaperDemRecipe>(1, 4000, false, -2), Catch::Contains("prefetch_ahead"));
 }
+
+namespace {
+
+// Consecutive blocks of `size` particles (the interface finish_step_blocks takes).
+struct FixedBlocks {
+  Index count = 0, size = 1;
+  Index blocks() const { return (count + size - 1) / size; }
+  Index begin(Index b) const { return b * size; }
+  Index end(Index b) const { return std::min(count, (b + 1) * size); }
+};
+
+// finish_step_blocks with a per-block force (a fixed push per particle, different for each)
+// against the same force added first and finish_step(): the same arithmetic per value, so only
+// exact equality is right. AB3 takes the fused per-block advance; velocity Verlet the fallback.
+template <class Recipe>
+void check_finish_step_blocks(int threads) {
+  using Engine = scene::DemEngine<Recipe>;
+  const test::JammedBlock block = test::jammed_block(1500, 3.2e-3, 5);
+  typename Engine::Params params;
+  params.threads = threads;
+  Engine by_blocks(block.particles, block.materials, block.domain, params);
+  Engine reference(block.particles, block.materials, block.domain, params);
+  const Index n = block.particles.size();
+  const FixedBlocks blocks{n, 97};
+  auto push = [&](Engine& e, Index p) {
+    e.particles().force.col(p) += Vec3(1e-9 * real(p % 7), -2e-9, 3e-10 * real(p % 3));
+  };
+  for (int s = 0; s < 40; ++s) {
+    for (Engine* e : {&by_blocks, &reference}) {
+      e->begin_step();
+      e->compute_contact_forces();
+    }
+    by_blocks.finish_step_blocks(blocks, [&](Index b) {
+      for (Index p = blocks.begin(b); p < blocks.end(b); ++p) push(by_blocks, p);
+    });
+    for (Index p = 0; p < n; ++p) push(reference, p);
+    reference.finish_step();
+  }
+  CHECK(by_blocks.step_count() == reference.step_count());
+  CHECK(by_blocks.particles().position == reference.particles().position);
+  CHECK(by_blocks.particles().velocity == reference.particles().velocity);
+  CHECK(by_blocks.particles().angular_velocity == reference.particles().angular_velocity);
+  CHECK_FALSE(by_blocks.particles().velocity == block.particles.velocity);  // it moved
+}
+
+}  // namespace
+
+TEST_CASE("finish_step_blocks: a per-block force before the advance gives finish_step's bits", "[scene][threads]") {
+  for (int threads : {1, 2}) {
+    INFO("threads " << threads);
+    check_finish_step_blocks<scene::PaperDemRecipe>(threads);
+    check_finish_step_blocks<scene::WithMotion<scene::PaperDemRecipe, integrate::VelocityVerletMotion>>(threads);
+  }
+}
