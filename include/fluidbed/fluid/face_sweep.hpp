@@ -4,6 +4,10 @@
 // buffer, then flux differences, the pressure force -eps_i (P_+ - P_-)/dx + gravity per cell
 // and the cell pressure gradient (P_+ - P_-)/dx the particles see. Boundary-face pressures and
 // mass fluxes are kept for diagnostics.
+// Threads: run() cuts the cells into bands of y rows, one per thread, each swept in every
+// direction by its own thread with its own face lines (the face line at a band's edge is
+// computed by both neighbours). Every face flux and every cell's sum is the serial one, in
+// the same order, so the rates are the same bits for any thread count (tested).
 // Checked by every test of tests/physics/gas_*_test.cpp; cost in bench/gas_step.cpp.
 #pragma once
 
@@ -17,6 +21,10 @@
 #include <array>
 #include <cmath>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace fluidbed::fluid {
 
@@ -42,7 +50,6 @@ class FaceSweep {
       half_level_[a] = std::exp(gravity[a] * grid.spacing[a] / (2.0 * a2_));
       level_[a] = half_level_[a] * half_level_[a];
     }
-    for (auto& line : line_) line.resize(std::max(layout.padded[0] * layout.cells[1], layout.cells[0] + 1));
     zeros_.setZero(layout.size());
     if constexpr (Viscosity::enabled)
       for (int b = 0; b < 3; ++b)
@@ -50,12 +57,27 @@ class FaceSweep {
           for (int d = 0; d < 3; ++d) cell_gradient_[3 * b + d].setZero(layout.size());
   }
 
-  // Adds the flux and source terms to out.rates (which the caller pre-fills with the body forces).
-  void run(const GasFields& g, const GhostCells& ghosts, const SweepOutput& out) {
-    if constexpr (Viscosity::enabled) cell_gradients(g, ghosts);
-    if (layout_.active[0]) sweep_x(g, out);
-    if (layout_.active[1]) sweep_yz<1>(g, out);
-    if (layout_.active[2]) sweep_yz<2>(g, out);
+  // Adds the flux and source terms to out.rates (which the caller pre-fills with the body
+  // forces), on `threads` threads (bands of y rows, at most one per row; the same bits for any
+  // count). The caller decides whether a grid pays for a team (GasSolver::set_threads).
+  void run(const GasFields& g, const GhostCells& ghosts, const SweepOutput& out, int threads = 1) {
+    const int team = static_cast<int>(std::max<Index>(1, std::min<Index>(threads, layout_.cells[1])));
+    if (static_cast<int>(lines_.size()) < team) {
+      const Index length = std::max(layout_.padded[0] * layout_.cells[1], layout_.cells[0] + 1);
+      lines_.resize(static_cast<std::size_t>(team));
+      for (auto& pair : lines_)
+        for (auto& line : pair) line.resize(length);
+    }
+    if (team == 1) {
+      band(g, ghosts, out, 0, 1);
+      return;
+    }
+#ifdef _OPENMP
+#pragma omp parallel num_threads(team)
+    band(g, ghosts, out, omp_get_thread_num(), omp_get_num_threads());
+#else
+    for (int t = 0; t < team; ++t) band(g, ghosts, out, t, team);  // unreachable without OpenMP
+#endif
   }
 
  private:
@@ -197,59 +219,90 @@ class FaceSweep {
     (*out.boundary_mass_flux)[s][q] = line.mass[f];
   }
 
+  // Band `t` of `team`: rows [j0, j1) of y in every z plane, swept in x, y and z in that order
+  // (the serial order of each cell's sums). Inside an OpenMP team the viscous gradients of all
+  // bands are complete (barrier) before any band's faces read them.
+  void band(const GasFields& g, const GhostCells& ghosts, const SweepOutput& out, int t, int team) {
+    const Index rows = layout_.cells[1];
+    const Index j0 = rows * t / team, j1 = rows * (t + 1) / team;
+    std::array<FaceLine, 2>& lines = lines_[static_cast<std::size_t>(t)];
+    if constexpr (Viscosity::enabled) {
+      cell_gradients(g, j0, j1);
+#ifdef _OPENMP
+      if (team > 1) {
+#pragma omp barrier
+      }
+      if (t == 0) gradient_ghosts(ghosts);
+      if (team > 1) {
+#pragma omp barrier
+      }
+#else
+      gradient_ghosts(ghosts);
+#endif
+    }
+    if (layout_.active[0]) sweep_x(g, out, j0, j1, lines[0]);
+    if (layout_.active[1]) sweep_yz<1>(g, out, j0, j1, lines);
+    if (layout_.active[2]) sweep_yz<2>(g, out, j0, j1, lines);
+  }
+
   // All x faces of a z plane in one contiguous run over the padded rows (the few "faces"
   // between the ghost columns of neighbouring rows are computed and ignored): long loops
   // vectorise much better than the 13-face rows of the paper's grid.
-  void sweep_x(const GasFields& g, const SweepOutput& out) {
-    const Index n0 = layout_.cells[0], n1 = layout_.cells[1];
-    FaceLine& line = line_[0];
+  void sweep_x(const GasFields& g, const SweepOutput& out, Index j0, Index j1, FaceLine& line) const {
+    const Index n0 = layout_.cells[0];
     for (Index k = 0; k < layout_.cells[2]; ++k) {
-      const Index base = layout_.at(-1, 0, k);
-      face_line<0>(g, base, layout_.at(n0 - 1, n1 - 1, k) - base + 1, line);
-      for (Index j = 0; j < n1; ++j) {
+      const Index base = layout_.at(-1, j0, k);
+      face_line<0>(g, base, layout_.at(n0 - 1, j1 - 1, k) - base + 1, line);
+      for (Index j = j0; j < j1; ++j) {
         const Index lower = layout_.at(-1, j, k) - base;  // the x_lower face of row j
-        accumulate<0>(g, n0 * (j + n1 * k), layout_.at(0, j, k), n0, line, lower, line, lower + 1, out);
-        store_boundary(out, Face::x_lower, j + n1 * k, line, lower);
-        store_boundary(out, Face::x_upper, j + n1 * k, line, lower + n0);
+        const Index face_cell = j + layout_.cells[1] * k;
+        accumulate<0>(g, n0 * face_cell, layout_.at(0, j, k), n0, line, lower, line, lower + 1, out);
+        store_boundary(out, Face::x_lower, face_cell, line, lower);
+        store_boundary(out, Face::x_upper, face_cell, line, lower + n0);
       }
     }
   }
 
-  // Faces of normal y (Axis 1) or z (Axis 2), one line along x at a time; the previous line of
-  // faces is kept so each line of cells sees its lower and upper faces.
+  // Faces of normal y (Axis 1) or z (Axis 2) of the rows [j0, j1), one line along x at a time;
+  // the previous line of faces is kept so each line of cells sees its lower and upper faces.
+  // In y a band computes the faces j0..j1 (both its edges) and stores only the domain's.
   template <int Axis>
-  void sweep_yz(const GasFields& g, const SweepOutput& out) {
+  void sweep_yz(const GasFields& g, const SweepOutput& out, Index j0, Index j1, std::array<FaceLine, 2>& line) const {
     const Index n0 = layout_.cells[0], n1 = layout_.cells[1], n_axis = layout_.cells[Axis];
-    const Index outer_count = Axis == 1 ? layout_.cells[2] : n1;
-    for (Index outer = 0; outer < outer_count; ++outer)
-      for (Index f = 0; f <= n_axis; ++f) {
-        FaceLine& cur = line_[f % 2];
-        const FaceLine& prev = line_[(f + 1) % 2];
+    const Index outer_begin = Axis == 1 ? 0 : j0, outer_end = Axis == 1 ? layout_.cells[2] : j1;
+    const Index f_begin = Axis == 1 ? j0 : 0, f_end = Axis == 1 ? j1 : n_axis;
+    for (Index outer = outer_begin; outer < outer_end; ++outer)
+      for (Index f = f_begin; f <= f_end; ++f) {
+        FaceLine& cur = line[f % 2];
+        const FaceLine& prev = line[(f + 1) % 2];
         const Index j = Axis == 1 ? f - 1 : outer, k = Axis == 1 ? outer : f - 1;  // the cell below the face
         face_line<Axis>(g, layout_.at(0, j, k), n0, cur);
         if (f == 0 || f == n_axis) {
           const Face face = face_of(Axis, f == n_axis);
           for (Index i = 0; i < n0; ++i) store_boundary(out, face, i + n0 * outer, cur, i);
         }
-        if (f > 0) accumulate<Axis>(g, n0 * (j + n1 * k), layout_.at(0, j, k), n0, prev, 0, cur, 0, out);
+        if (f > f_begin) accumulate<Axis>(g, n0 * (j + n1 * k), layout_.at(0, j, k), n0, prev, 0, cur, 0, out);
       }
   }
 
-  // Central d u_d / d x_b in interior cells, copied into the first ghost layer so that a
-  // boundary face sees the interior cell's tangential derivatives.
-  void cell_gradients(const GasFields& g, const GhostCells& ghosts) {
+  // Central d u_d / d x_b in the interior cells of rows [j0, j1); gradient_ghosts() then copies
+  // them into the first ghost layer, so that a boundary face sees the interior cell's
+  // tangential derivatives.
+  void cell_gradients(const GasFields& g, Index j0, Index j1) {
     for (int b = 0; b < 3; ++b) {
       if (!layout_.active[b]) continue;
       const Index s = layout_.stride[b];
       const real half_inv = 0.5 * inv_dx_[b];
       for (int d = 0; d < 3; ++d)
         for (Index k = 0; k < layout_.cells[2]; ++k)
-          for (Index j = 0; j < layout_.cells[1]; ++j) {
+          for (Index j = j0; j < j1; ++j) {
             const Index p0 = layout_.at(0, j, k);
             central_difference(layout_.cells[0], s, half_inv, g.velocity[d].data() + p0,
                                cell_gradient_[3 * b + d].data() + p0);
           }
     }
+  }
+  void gradient_ghosts(const GhostCells& ghosts) {
     for (const auto& f : ghosts.faces()) {
       const bool periodic = std::holds_alternative<Periodic>(f.bc);
       for (Index tc = 0; tc < layout_.cells[f.c]; ++tc)
@@ -272,7 +325,7 @@ class FaceSweep {
   Viscosity viscosity_{};
   real a2_ = 1.0, a_ = 1.0;
   std::array<real, 3> inv_dx_{}, half_level_{}, level_{};
-  std::array<FaceLine, 2> line_;
+  std::vector<std::array<FaceLine, 2>> lines_;  // per thread: the face lines of its band
   std::array<ArrayX, 9> cell_gradient_;  // d u_d / d x_b at [3 b + d] (viscous only)
   ArrayX zeros_;                         // stands in for the gradients of a collapsed axis
 };

@@ -188,6 +188,21 @@ class GasSolver {
   // ---- time stepping -----------------------------------------------------------------------
   void compute_rates() { compute_rates_at(time_); }
 
+  // OpenMP threads of the face sweeps (fluid/face_sweep.hpp: bands of y rows) on grids of at
+  // least `min_cells` interior cells; smaller grids stay on one thread. The rates are the same
+  // bits for any count. The default is where two threads began to pay on the 2-core VM of
+  // docs/gas-solver.md "Threads" (a 3-D grid of 32^3 cells was 30 % slower on two, 48^3 20 %
+  // faster): waking the second thread and the viscous bands' two barriers cost about 50 us per
+  // rate evaluation there, more than the whole evaluation of case 1's 2,496 cells.
+  static constexpr Index default_parallel_cells = 100000;
+  void set_threads(int threads, Index min_cells = default_parallel_cells) {
+    require_in_range("threads", threads, 1, 1024);
+    require_non_negative("min_cells", double(min_cells));
+    threads_ = threads;
+    parallel_cells_ = min_cells;
+  }
+  int threads() const { return threads_; }
+
   // Largest stable C = s dt sum(1/dx) of this scheme and integrator (time_step_limit.hpp).
   real cfl_limit() const { return acoustic_cfl_limit<Reconstruction>(params_.time_scheme); }
   // One integration step's dt (a step(dt) may be Params::substeps of them) from the acoustic
@@ -456,7 +471,8 @@ class GasSolver {
         const real g = params_.gravity[d];
         for (Index c = 0; c < C; ++c) rate[(d + 1) * C + c] += g * mass[c];
       }
-    sweep_.run(fields_, ghosts_, SweepOutput{rates_.data(), &gradient_, &boundary_pressure_, &boundary_mass_flux_, &face_slot_});
+    sweep_.run(fields_, ghosts_, SweepOutput{rates_.data(), &gradient_, &boundary_pressure_, &boundary_mass_flux_, &face_slot_},
+               grid_.cell_count() >= parallel_cells_ ? threads_ : 1);
     rates_without_force_ = add_external_to_rates();
     rates_step_ = step_;
     rates_time_ = time;
@@ -501,6 +517,8 @@ class GasSolver {
   real rates_time_ = 0.0;
   real time_ = 0.0;
   long long step_ = 0;
+  int threads_ = 1;
+  Index parallel_cells_ = default_parallel_cells;
 };
 
 }  // namespace fluidbed::fluid

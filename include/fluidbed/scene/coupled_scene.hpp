@@ -108,6 +108,7 @@ class CoupledScene {
         gas_(grid, boundaries, params.gas),
         scheme_(std::move(scheme)) {
     check_alignment(domain, grid);
+    gas_.set_threads(dem_.threads());  // the gas's face sweeps on the DEM's threads (same bits)
     const Index cells = grid.cell_count();
     cell_force_.setZero(3, cells);
     update_voidage();

@@ -214,3 +214,79 @@ TEST_CASE("a step reusing the force-free rates of t_n gives the bits of a step c
   plain.step(dt);
   CHECK((guarded.conserved().array() == plain.conserved().array()).all());
 }
+
+namespace {
+// Runs `steps` AB3 steps of a perturbed gas (random eps, a velocity field, a per-cell force) on
+// `threads` threads of the face sweeps and returns it, for a bit-for-bit comparison.
+template <class Gas>
+Gas run_threaded(const Grid& grid, const Boundaries& b, int threads, int steps) {
+  Gas gas(grid, b);
+  gas.set_threads(threads, 0);  // bands on any grid (the default keeps small ones on one thread)
+  const Index C = grid.cell_count();
+  ArrayX eps(C), rho(C);
+  Matrix3X u(3, C);
+  for (Index c = 0; c < C; ++c) {
+    eps[c] = 0.4 + 0.5 * double((c * 37) % 101) / 101.0;
+    rho[c] = 1.2 * (1.0 + 0.01 * std::sin(0.3 * double(c)));
+    u.col(c) = Vec3(0.3 * std::cos(0.2 * double(c)), 0.5 + 0.1 * std::sin(0.7 * double(c)), 0.05 * std::cos(double(c)));
+  }
+  gas.set_voidage(eps);
+  gas.set_primitive(rho, u);
+  for (Index c = 0; c < C; ++c) gas.external_force_density().col(c) = Vec3(10.0 * std::sin(double(c)), -50.0, 3.0);
+  const real dt = 0.5 * gas.max_stable_dt(0.5 * gas.cfl_limit());
+  for (int n = 0; n < steps; ++n) gas.step(dt);
+  gas.compute_rates();
+  return gas;
+}
+template <class Gas>
+void check_same_bits(const Gas& a, const Gas& b) {
+  CHECK((a.conserved().array() == b.conserved().array()).all());
+  CHECK((a.rates().array() == b.rates().array()).all());
+  CHECK((a.pressure_gradient().array() == b.pressure_gradient().array()).all());
+  for (Face f : {Face::x_lower, Face::x_upper, Face::y_lower, Face::y_upper, Face::z_lower, Face::z_upper}) {
+    if (!a.layout().active[face_axis(f)]) continue;
+    CHECK((a.boundary_pressure(f).array() == b.boundary_pressure(f).array()).all());
+    CHECK(a.boundary_mass_flow(f) == b.boundary_mass_flow(f));
+  }
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("the face sweeps on several threads give the one-thread bits", "[fluid][solver][threads]",
+                   (GasSolver<Rusanov, Muscl<VanLeer>, NewtonianViscosity>),
+                   (GasSolver<Hll, Muscl<Minmod>, Inviscid>)) {
+  // Bands of y rows, one per thread (fluid/face_sweep.hpp), here on grids below the default
+  // threshold; 3 threads do not divide the rows evenly, and 16 are more threads than the 3-D
+  // grid has rows (one band per row). Each face flux and cell sum is the serial one, so any
+  // difference is a bug: exact equality.
+  SECTION("the paper's 2-D grid with the inlet and the LODI outlet") {
+    const Grid grid = paper_grid(208);
+    Boundaries b;
+    b.set_axis(0, FreeSlipWall{}).set(Face::y_lower, MassFlowInlet({0.00935, 1.0, 0.0}));
+    b.set(Face::y_upper, RelaxedLodiOutlet({1.0e5, 0.25, 0.2}));
+    const TestType one = run_threaded<TestType>(grid, b, 1, 40);
+    for (int t : {2, 3}) {
+      INFO("threads " << t);
+      check_same_bits(one, run_threaded<TestType>(grid, b, t, 40));
+    }
+  }
+  SECTION("a 3-D box, periodic in x, walls in y, inlet and outlet in z") {
+    Grid grid;
+    grid.cells = {10, 13, 9};
+    grid.spacing = Vec3(1e-3, 1e-3, 1e-3);
+    grid.periodic = {true, false, false};
+    Boundaries b;
+    b.set_axis(0, Periodic{}).set_axis(1, NoSlipWall{}).set(Face::z_lower, MassFlowInlet({0.01, 1.0, 0.0}));
+    b.set(Face::z_upper, RiemannOutlet({1.0e5, 0.0}));
+    const TestType one = run_threaded<TestType>(grid, b, 1, 30);
+    for (int t : {2, 3, 16}) {
+      INFO("threads " << t);
+      check_same_bits(one, run_threaded<TestType>(grid, b, t, 30));
+    }
+  }
+}
+
+TEST_CASE("a bad thread count for the gas is refused", "[fluid][solver][input]") {
+  GasSolver<> gas(paper_grid(), closed());
+  CHECK_THROWS_WITH(gas.set_threads(0), Contains("threads") && Contains("0"));
+  CHECK_THROWS_WITH(gas.set_threads(2, -1), Contains("min_cells") && Contains("-1"));
+}
