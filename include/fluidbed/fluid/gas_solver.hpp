@@ -191,9 +191,9 @@ class GasSolver {
   // OpenMP threads of the face sweeps (fluid/face_sweep.hpp: bands of y rows) on grids of at
   // least `min_cells` interior cells; smaller grids stay on one thread. The rates are the same
   // bits for any count. The default is where two threads began to pay on the 2-core VM of
-  // docs/gas-solver.md "Threads" (a 3-D grid of 32^3 cells was 30 % slower on two, 48^3 20 %
-  // faster): waking the second thread and the viscous bands' two barriers cost about 50 us per
-  // rate evaluation there, more than the whole evaluation of case 1's 2,496 cells.
+  // docs/gas-solver.md "Threads" (a 3-D grid of 32^3 cells was about 40 % slower on two, 48^3
+  // 10-25 % faster): waking the second thread and the viscous bands' two barriers cost about
+  // 50 us per rate evaluation there, more than the whole evaluation of case 1's 2,496 cells.
   static constexpr Index default_parallel_cells = 100000;
   void set_threads(int threads, Index min_cells = default_parallel_cells) {
     require_in_range("threads", threads, 1, 1024);
