@@ -108,7 +108,8 @@ io::ParticleStateFile fluidized_columns(const scene::SoundWaveConfig& wide, Inde
 
 // SoundWaveBed::make_scene with voidage_every set and the inlet at its target from the start.
 std::unique_ptr<scene::SoundWaveBed<>::Scene> make_scene(const scene::SoundWaveBed<>& study, const particles::ParticleStore& store,
-                                                         long long voidage_every, long long drag_every, bool fused) {
+                                                         long long voidage_every, long long drag_every, bool fused,
+                                                         int chunks_per_thread) {
   using Scene = scene::SoundWaveBed<>::Scene;
   const scene::SoundWaveConfig& config = study.config();
   particles::MaterialTable table;
@@ -116,6 +117,7 @@ std::unique_ptr<scene::SoundWaveBed<>::Scene> make_scene(const scene::SoundWaveB
   Scene::Params params;
   params.dem.dt = config.dt;
   params.dem.threads = config.threads;
+  params.dem.chunks_per_thread = chunks_per_thread;
   params.gas.eos.temperature = config.temperature;
   params.gas.eos.gas_constant = config.gas_constant;
   params.gas.viscosity.viscosity = config.viscosity;
@@ -160,6 +162,7 @@ int main(int argc, char** argv) {
   opt.add_int("steps", 100, "timed steps", 1);
   opt.add_int("warmup", 20, "untimed coupled steps first (gas on)", 0);
   opt.add_int("threads", 1, "OpenMP threads (DEM force loops, interphase forces)", 1, 256);
+  opt.add_int("chunks_per_thread", 2, "the DEM pair loop's chunks per thread (DemEngine::Params)", 1, 64);
   opt.add_int("voidage_every", 1, "rebuild transfer weights every k steps", 1, 1000);
   opt.add_int("drag_every", 1, "evaluate the drag law every k steps (between: drag coefficients held)", 1, 1000);
   opt.add_int("block", 20, "steps per timed block; DEM-only and coupled blocks alternate", 1);
@@ -225,10 +228,12 @@ int main(int argc, char** argv) {
     scene::DemEngine<scene::SoundWaveRecipe>::Params dem_params;
     dem_params.dt = config.dt;
     dem_params.threads = static_cast<int>(opt.integer("threads"));
+    dem_params.chunks_per_thread = static_cast<int>(opt.integer("chunks_per_thread"));
     scene::DemEngine<scene::SoundWaveRecipe> dem(store, table, study.domain(), dem_params);
     // Coupled: the sound-wave bed's scene, inlet at its target from the start.
     const bool fused = opt.integer("fused") != 0;
-    auto scene = make_scene(study, store, opt.integer("voidage_every"), opt.integer("drag_every"), fused);
+    auto scene = make_scene(study, store, opt.integer("voidage_every"), opt.integer("drag_every"), fused,
+                            static_cast<int>(opt.integer("chunks_per_thread")));
     for (long long s = 0; s < opt.integer("warmup"); ++s) {
       dem.step();
       scene->step();

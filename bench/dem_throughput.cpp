@@ -58,6 +58,7 @@ int run(particles::ParticleStore input, const search::Domain& domain, const io::
   if (opt.real("skin") > 0) params.skin = opt.real("skin");
   params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
   params.threads = static_cast<int>(opt.integer("threads"));
+  params.chunks_per_thread = static_cast<int>(opt.integer("chunks_per_thread"));
   params.return_memory_on_rebuild = opt.integer("return_memory") == 1;
   params.prefetch_ahead = opt.integer("prefetch_ahead");
   const std::string kernel = opt.string("pair_kernel");
@@ -180,6 +181,7 @@ int compare_precision(const particles::ParticleStore& input, const search::Domai
   if (opt.real("skin") > 0) params.skin = opt.real("skin");
   params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
   params.threads = static_cast<int>(opt.integer("threads"));
+  params.chunks_per_thread = static_cast<int>(opt.integer("chunks_per_thread"));
   typename Float::Params float_params;
   float_params.dt = params.dt;
   float_params.skin = params.skin;
@@ -223,6 +225,7 @@ int compare_prefetch(const particles::ParticleStore& input, const search::Domain
   if (opt.real("skin") > 0) params.skin = opt.real("skin");
   params.sort_every_rebuilds = static_cast<int>(opt.integer("sort_every"));
   params.threads = static_cast<int>(opt.integer("threads"));
+  params.chunks_per_thread = static_cast<int>(opt.integer("chunks_per_thread"));
   params.prefetch_ahead = 0;
   Engine plain(input, table, domain, params);
   params.prefetch_ahead = opt.integer("prefetch_ahead");
@@ -285,6 +288,7 @@ int main(int argc, char** argv) {
   opt.add_int("steps", 1000, "timed steps", 1);
   opt.add_int("warmup", 50, "untimed steps first", 0);
   opt.add_int("threads", 1, "OpenMP threads", 1, 256);
+  opt.add_int("chunks_per_thread", 2, "the pair loop's chunks per thread (DemEngine::Params)", 1, 64);
   opt.add_real("dt", 3.25e-7, "s", "time step", 1e-12, 1e-3);
   opt.add_real("skin", 0.0, "m", "Verlet skin (0: default 0.4 x smallest radius)", 0.0, 1e-3);
   opt.add_int("seed", 1, "packing seed", 0);

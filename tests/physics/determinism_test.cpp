@@ -17,7 +17,7 @@ particles::ParticleStore dem_run(int threads, std::uint64_t seed, int steps) {
   auto engine = setup.make(setup.initial);
   for (int s = 0; s < steps; ++s) engine->step();
 #ifdef _OPENMP
-  REQUIRE(engine->force_chunks() == threads);
+  REQUIRE(engine->force_threads() == threads);
 #endif
   REQUIRE(engine->list_rebuilds() > 3);  // rebuilds and reorders happened on the way
   return engine->particles();
@@ -35,7 +35,7 @@ CoupledResult coupled_run(int threads, std::uint64_t seed, int steps) {
   auto scene = setup.make(setup.initial);
   for (int s = 0; s < steps; ++s) scene->step();
 #ifdef _OPENMP
-  REQUIRE(scene->dem().force_chunks() == threads);
+  REQUIRE(scene->dem().force_threads() == threads);
 #endif
   return {scene->particles(), scene->gas().conserved()};
 }

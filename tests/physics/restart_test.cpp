@@ -39,7 +39,7 @@ void check_dem_restart(int threads, const std::string& tag) {
   const Index rebuilds_at_save = first->list_rebuilds();
   REQUIRE(first->pair_contact_count() > 500);  // the friction history is far from empty
 #ifdef _OPENMP
-  REQUIRE(first->force_chunks() == threads);
+  REQUIRE(first->force_threads() == threads);
 #endif
   const std::string path = scratch("dem_" + tag + ".bin");
   scene::save_checkpoint(*first, path, "dem test");

@@ -1,7 +1,7 @@
 // How DemEngine's threaded pair loop cuts the rows of a half pair list (row i: the candidates
 // listed under particle i) so that no two threads add into the same particle's force, with no
 // atomics and no per-thread force buffers:
-// - the rows are cut into `team` contiguous chunks of about equal work: rows + candidates +
+// - the rows are cut into `chunks` contiguous chunks of about equal work: rows + candidates +
 //   contact_weight x contacts, when the caller counts each row's contacts (a contact costs the
 //   contact law and the sums on top of the candidate test: about 3 candidates' worth in the
 //   engine's profile, docs/performance.md "Session 9"; without that term the chunk holding the
@@ -11,7 +11,8 @@
 // - the rows left between two interiors (a seam: rows whose pairs cross a chunk boundary) run
 //   afterwards. With cell-sorted particles a seam is a layer of cells, a few hundred rows of
 //   10^5, and the seams of different boundaries touch disjoint windows, so they too run at once.
-// Each particle's sum has one fixed order for a given `team`, whichever thread runs what.
+// Each particle's sum has one fixed order for a given chunk count, whichever thread runs what
+// (DemEngine gives each thread a run of consecutive chunks, Params::chunks_per_thread).
 // Tested in tests/unit/scene/chunk_partition_test.cpp; used by scene/dem_engine.hpp.
 #pragma once
 
@@ -42,21 +43,21 @@ struct ChunkPartition {
 
   static constexpr Index contact_weight = 3;  // a contact's work, in candidates
 
-  // `offsets` (n + 1 entries) and `neighbors`: the half list's rows; `team` >= 1 chunks;
+  // `offsets` (n + 1 entries) and `neighbors`: the half list's rows; `chunk_total` >= 1;
   // `row_contacts`: null, or each row's candidates in contact now (n entries).
-  void build(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors, Index n, int team,
+  void build(const std::vector<Index>& offsets, const std::vector<std::int32_t>& neighbors, Index n, int chunk_total,
              const std::int32_t* row_contacts = nullptr) {
-    team = std::max(1, team);
-    begin.assign(static_cast<std::size_t>(team + 1), n);
+    chunk_total = std::max(1, chunk_total);
+    begin.assign(static_cast<std::size_t>(chunk_total + 1), n);
     begin[0] = 0;
     // Work before row i: i + offsets[i] + contact_weight x (contacts of the rows before i).
     Index contacts_total = 0;
-    if (row_contacts && team > 1)
+    if (row_contacts && chunk_total > 1)
       for (Index r = 0; r < n; ++r) contacts_total += row_contacts[r];
     const Index work = offsets[static_cast<std::size_t>(n)] + n + contact_weight * contacts_total;
     Index i = 0, contacts_before = 0;
-    for (int t = 1; t < team; ++t) {
-      const Index target = work * t / team;
+    for (int t = 1; t < chunk_total; ++t) {
+      const Index target = work * t / chunk_total;
       while (i < n && offsets[static_cast<std::size_t>(i)] + i + contact_weight * contacts_before < target) {
         if (row_contacts) contacts_before += row_contacts[i];
         ++i;
@@ -100,23 +101,23 @@ struct ChunkPartition {
       }
       return r1;
     };
-    inner_begin.assign(static_cast<std::size_t>(team), 0);
-    inner_end.assign(static_cast<std::size_t>(team), n);
-    for (int t = 0; t < team; ++t) {
+    inner_begin.assign(static_cast<std::size_t>(chunk_total), 0);
+    inner_end.assign(static_cast<std::size_t>(chunk_total), n);
+    for (int t = 0; t < chunk_total; ++t) {
       const Index b0 = begin[static_cast<std::size_t>(t)], b1 = begin[static_cast<std::size_t>(t + 1)];
       // The interior starts after the chunk's last row that writes below it ...
       Index a = b0;
       if (t > 0 && b1 > b0) a = std::max(b0, last_row_below(b0, b1, b0) + 1);
       // ... and ends at its first row after that which writes above it.
       Index z = b1;
-      if (t + 1 < team && b1 > a) z = first_row_above(a, b1, b1);
+      if (t + 1 < chunk_total && b1 > a) z = first_row_above(a, b1, b1);
       inner_begin[static_cast<std::size_t>(t)] = a;
       inner_end[static_cast<std::size_t>(t)] = std::max(a, z);
     }
-    seams.assign(static_cast<std::size_t>(team - 1), Seam{});
+    seams.assign(static_cast<std::size_t>(chunk_total - 1), Seam{});
     seams_disjoint = true;
     Index written = 0;  // end of the highest window so far
-    for (int t = 0; t + 1 < team; ++t) {
+    for (int t = 0; t + 1 < chunk_total; ++t) {
       Seam& s = seams[static_cast<std::size_t>(t)];
       s.first = inner_end[static_cast<std::size_t>(t)];
       s.last = inner_begin[static_cast<std::size_t>(t + 1)];

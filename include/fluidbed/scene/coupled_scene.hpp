@@ -147,9 +147,9 @@ class CoupledScene {
       // The force pass block by block just before the integrator advances each block, while
       // its forces and velocities are in cache; then the gas, which reads only the reaction.
       const auto pass = evaluate_drag ? forces_.begin_apply(weights_, at_cells, p.velocity, p.radius, p.force,
-                                                            cell_force_, dem_.force_chunks(), !new_weights)
+                                                            cell_force_, dem_.force_threads(), !new_weights)
                                       : forces_.begin_apply_held(weights_, at_cells, p.velocity, p.radius, p.force,
-                                                                 cell_force_, dem_.force_chunks());
+                                                                 cell_force_, dem_.force_threads());
       clock.lap(&CoupledStepTimes::interphase_forces);
       dem_.finish_step_blocks(forces_.reaction_blocks(), [&](Index b) { forces_.force_block(pass, b); });
       forces_.end_force_pass(cell_force_);
@@ -160,10 +160,10 @@ class CoupledScene {
       clock.lap(&CoupledStepTimes::gas_advance);
     } else {
       if (evaluate_drag)
-        forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_chunks(),
+        forces_.apply(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, nullptr, dem_.force_threads(),
                       !new_weights);
       else
-        forces_.apply_held(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, dem_.force_chunks());
+        forces_.apply_held(weights_, at_cells, p.velocity, p.radius, p.force, cell_force_, dem_.force_threads());
       gas_.external_force_density() = cell_force_;
       clock.lap(&CoupledStepTimes::interphase_forces);
       if (substeps_ == 0) {  // first step: the caller has set the gas state by now
@@ -194,7 +194,7 @@ class CoupledScene {
   // Rebuilds weights and eps from the particles now (e.g. after moving them by hand).
   void update_voidage() {
     const auto& p = dem_.particles();
-    weight_builder_.build(scheme_, gas_.grid(), p.position, p.radius, weights_, dem_.force_chunks());
+    weight_builder_.build(scheme_, gas_.grid(), p.position, p.radius, weights_, dem_.force_threads());
     volume_.resize(p.size());
     for (Index i = 0; i < p.size(); ++i) volume_(i) = sphere_volume(p.radius(i));
     report_ = voidage::voidage_field(gas_.grid(), weights_, volume_, eps_, params_.voidage);

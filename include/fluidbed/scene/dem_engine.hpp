@@ -111,7 +111,14 @@ class DemEngine {
     int check_every_steps = 200;             // run-time sanity check interval (0: never)
     real max_speed = 50.0;                   // a particle faster than this aborts the run [m s^-1]
     DtGuard dt_guard{};                      // set-up check of dt against contact time scales
-    int threads = 1;                         // OpenMP chunks of the force loops (0: omp_get_max_threads())
+    int threads = 1;                         // OpenMP threads of the force loops (0: omp_get_max_threads())
+    // Chunks of the pair loop per thread (with two or more threads); thread t runs the t-th run
+    // of consecutive chunks, so it keeps the particles the other loops give it. Two per thread
+    // took 10 % less CPU time per particle-step than one on the dense settled bed (107,800
+    // particles, 2 threads: 14 % more particle-steps/s; the sparse fluidized bed unchanged;
+    // docs/performance.md, "Session 16"). Bit-identical run to run for given threads and
+    // chunks_per_thread; other values change the round-off of the force sums only.
+    int chunks_per_thread = 2;
     PairKernel pair_kernel = PairKernel::automatic;  // pair-force loop (same results; speed)
     // Hand the heap's free memory back to the system during each list rebuild (glibc malloc_trim):
     // a lower peak (at 430,360 particles 496 instead of 543 B per particle, 612 instead of 701
@@ -133,6 +140,7 @@ class DemEngine {
       require_non_negative("check_every_steps", check_every_steps);
       require_positive("max_speed", max_speed);
       require_non_negative("threads", threads);
+      require_in_range("chunks_per_thread", chunks_per_thread, 1, 64);
       if (prefetch_ahead < -1)
         throw InvalidParameter("prefetch_ahead", static_cast<double>(prefetch_ahead), "-1 (the list's reach), 0 (none) or > 0");
       // Checked even when disabled: a NaN left in a switched-off guard is still bad input.
@@ -215,7 +223,7 @@ class DemEngine {
       motion_.after_forces_fused(store_.position.data(), store_.velocity.data(), store_.force.data(),
                                  store_.inverse_mass.data(), integrates_rotation ? store_.angular_velocity.data() : nullptr,
                                  integrates_rotation ? store_.torque.data() : nullptr,
-                                 integrates_rotation ? store_.inverse_inertia.data() : nullptr, n3, params_.dt, chunk_count());
+                                 integrates_rotation ? store_.inverse_inertia.data() : nullptr, n3, params_.dt, loop_threads());
     } else if constexpr (rates_from_forces) {
       motion_.after_forces_scaled(store_.position.data(), store_.velocity.data(), store_.force.data(),
                                   store_.inverse_mass.data(), n3, params_.dt);
@@ -242,11 +250,11 @@ class DemEngine {
                                   store_.inverse_mass.data(), integrates_rotation ? store_.angular_velocity.data() : nullptr,
                                   integrates_rotation ? store_.torque.data() : nullptr,
                                   integrates_rotation ? store_.inverse_inertia.data() : nullptr, 3 * store_.size(),
-                                  params_.dt, chunk_count(), blocks, before_block);
+                                  params_.dt, loop_threads(), blocks, before_block);
       complete_step();
     } else {
       const Index count = blocks.blocks();
-      const int team = chunk_count();
+      const int team = loop_threads();
       (void)team;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
@@ -327,9 +335,10 @@ class DemEngine {
   // List rebuilds that reordered the particles (Params::sort_every_rebuilds): per-particle data
   // kept outside the engine (e.g. CoupledScene's transfer weights) is stale only after these.
   Index particle_reorders() const { return reorders_; }
-  // Chunks (OpenMP threads) of the force loops, and of the last rebuild's partition.
+  // Threads asked for (Params::threads resolved), and those the force loops use since the last
+  // rebuild (fewer for a small bed); the pair loop's chunks are in pair_partition().
   int threads() const { return threads_; }
-  int force_chunks() const { return partition_.chunks(); }
+  int force_threads() const { return loop_threads(); }
   // Rows of the pair list whose pairs cross a chunk boundary (run after the chunks' interiors).
   Index seam_rows() const { return partition_.seam_rows(); }
   const ChunkPartition& pair_partition() const { return partition_; }
@@ -707,23 +716,27 @@ class DemEngine {
 
   // Cuts the particles into contiguous chunks of about equal work (particles + candidates + the
   // contacts at the list's build, weighted), each with its interior and seam rows
-  // (scene/chunk_partition.hpp).
+  // (scene/chunk_partition.hpp): chunks_per_thread per thread of the team, at least
+  // min_particles_per_chunk particles each (the team shrinks first).
   void partition_pairs() {
     const Index n = store_.size();
     const auto& nb = broad_phase_.neighbors();
-    const int team = static_cast<int>(std::max<Index>(1, std::min<Index>(threads_, n / min_particles_per_chunk)));
+    const Index most_chunks = std::max<Index>(1, n / min_particles_per_chunk);
+    const int team = static_cast<int>(std::min<Index>(threads_, most_chunks));
+    const int chunks = team > 1 ? static_cast<int>(std::max<Index>(team, std::min<Index>(Index(team) * params_.chunks_per_thread, most_chunks))) : 1;
+    team_ = team;
     if (team > 1) {
       count_row_contacts();
-      partition_.build(broad_phase_.offsets(), nb, n, team, row_contacts_.data());
+      partition_.build(broad_phase_.offsets(), nb, n, chunks, row_contacts_.data());
       std::vector<std::int32_t>().swap(row_contacts_);
     } else {
-      partition_.build(broad_phase_.offsets(), nb, n, team);
+      partition_.build(broad_phase_.offsets(), nb, n, 1);
     }
     // The pair kernel indexes with 32-bit ints (what GCC can gather with).
     const double reach = std::max(3.0 * double(n), double(std::max(1, history_size)) * double(nb.size()));
     if (reach >= 2147483647.0)
       throw InvalidParameter("particles x 3 or pair candidates x history size", reach, "below 2^31 - 1 (32-bit kernel indices)");
-    blocks_.resize(static_cast<std::size_t>(team));
+    blocks_.resize(static_cast<std::size_t>(chunks));
     for (auto& block : blocks_) block.reserve(Kernel::Block::default_capacity);
     refresh_touching();
     prefetch_ahead_ = params_.prefetch_ahead >= 0 ? params_.prefetch_ahead : list_reach() + prefetch_margin;
@@ -812,14 +825,16 @@ class DemEngine {
   // Threads for the history snapshot and restore of a rebuild (few particles: one).
   int rebuild_threads() const { return store_.size() >= 20000 ? threads_ : 1; }
 
-  int chunk_count() const { return std::max(1, partition_.chunks()); }
+  // Threads of the force loops (set at each rebuild); chunks of the pair loop.
+  int loop_threads() const { return std::max(1, team_); }
+  int pair_chunks() const { return std::max(1, partition_.chunks()); }
 
   void reset_forces() {
     const Index n = store_.size();
     real* force = store_.force.data();
     const real* mass = store_.mass.data();
     const real gx = params_.gravity[0], gy = params_.gravity[1], gz = params_.gravity[2];
-    const int team = chunk_count();
+    const int team = loop_threads();
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
 #else
@@ -884,10 +899,11 @@ class DemEngine {
 
   template <bool Periodic>
   void pair_loop() {
-    const int team = chunk_count();
+    const int team = loop_threads();
+    const int chunks = pair_chunks();
     if constexpr (has_walls) {
-      wall_blocks_.resize(static_cast<std::size_t>(team));
-      wall_contacts_by_chunk_.assign(static_cast<std::size_t>(team), 0);
+      wall_blocks_.resize(static_cast<std::size_t>(chunks));
+      wall_contacts_by_chunk_.assign(static_cast<std::size_t>(chunks), 0);
     }
     // The blocked kernel's wall contacts, counted per chunk inside the pair loop.
     auto count_wall_contacts = [&] {
@@ -897,13 +913,14 @@ class DemEngine {
           for (Index c : wall_contacts_by_chunk_) wall_contacts_ += c;
         }
     };
-    if (team == 1) {
+    if (chunks == 1) {
       if (blocks_.empty()) blocks_.resize(1);
       pair_contacts_ = pair_range<Periodic>(0, 0, store_.size(), store_.size());
       count_wall_contacts();
       return;
     }
-    // The chunks' interiors at once, then the seams (at once where their windows are disjoint).
+    // The chunks' interiors at once, a run of consecutive chunks per thread (the particles the
+    // other loops give the thread), then the seams (at once where their windows are disjoint).
     const ChunkPartition& part = partition_;
     const int seams = static_cast<int>(part.seams.size());
     Index contacts = 0;
@@ -912,14 +929,14 @@ class DemEngine {
 #endif
     {
 #ifdef _OPENMP
-#pragma omp for schedule(static, 1)
+#pragma omp for schedule(static)
 #endif
-      for (int t = 0; t < team; ++t)
+      for (int t = 0; t < chunks; ++t)
         contacts += pair_range<Periodic>(t, part.inner_begin[static_cast<std::size_t>(t)], part.inner_end[static_cast<std::size_t>(t)],
                                          part.begin[static_cast<std::size_t>(t + 1)]);
       if (part.seams_disjoint) {
 #ifdef _OPENMP
-#pragma omp for schedule(static, 1)
+#pragma omp for schedule(static)
 #endif
         for (int t = 0; t < seams; ++t)
           contacts += pair_range<Periodic>(t, part.seams[static_cast<std::size_t>(t)].first, part.seams[static_cast<std::size_t>(t)].last,
@@ -942,18 +959,19 @@ class DemEngine {
   // build's loop; the blocked kernel evaluates the wall contacts inside its pair loop instead
   // (scene/wall_kernel.hpp, PairForceKernel::blocked's after_block).
   void wall_loop() {
-    const int team = chunk_count();
+    const int team = loop_threads();
+    const int chunks = pair_chunks();
     const typename WallKernel::Inputs in = wall_inputs();
     const std::int32_t* owner = wall_particle_.data();
     const std::size_t count = wall_particle_.size();
     Index contacts = 0;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static, 1) num_threads(team) if (team > 1) reduction(+ : contacts)
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1) reduction(+ : contacts)
 #endif
-    for (int t = 0; t < team; ++t) {
+    for (int t = 0; t < chunks; ++t) {
       // Candidates of the particles of chunk t.
-      const auto lo = static_cast<std::int32_t>(team > 1 ? partition_.begin[static_cast<std::size_t>(t)] : 0);
-      const auto hi = static_cast<std::int32_t>(team > 1 ? partition_.begin[static_cast<std::size_t>(t + 1)] : store_.size());
+      const auto lo = static_cast<std::int32_t>(chunks > 1 ? partition_.begin[static_cast<std::size_t>(t)] : 0);
+      const auto hi = static_cast<std::int32_t>(chunks > 1 ? partition_.begin[static_cast<std::size_t>(t + 1)] : store_.size());
       const auto k0 = static_cast<std::size_t>(std::lower_bound(owner, owner + count, lo) - owner);
       const auto k1 = static_cast<std::size_t>(std::lower_bound(owner, owner + count, hi) - owner);
       contacts += WallKernel::direct(in, k0, k1, store_.force.data(), store_.torque.data());
@@ -990,7 +1008,7 @@ class DemEngine {
 
   void compute_accelerations() {
     const Index n = store_.size();
-    const int team = chunk_count();
+    const int team = loop_threads();
     const real* force = store_.force.data();
     const real* torque = store_.torque.data();
     const real* inverse_mass = store_.inverse_mass.data();
@@ -1031,6 +1049,7 @@ class DemEngine {
   Index pair_contacts_ = 0, wall_contacts_ = 0;
   bool force_rebuild_ = false;
   int threads_ = 1;
+  int team_ = 1;              // threads of the force loops, set with the partition
   ChunkPartition partition_;  // the pair loop's chunks, interiors and seams
   std::vector<std::int32_t> row_contacts_;  // partition_pairs' scratch
   std::vector<typename Kernel::Block> blocks_;  // per chunk

@@ -1,6 +1,7 @@
-// DemEngine with OpenMP chunks (Params::threads): bit-identical run to run for a fixed thread
-// count, and equal to the serial run up to the round-off of re-associated force sums; also on
-// an unsorted bed, whose seams (scene/chunk_partition.hpp) are most of the rows.
+// DemEngine with OpenMP chunks (Params::threads, chunks_per_thread): bit-identical run to run
+// for a fixed thread count and chunks per thread, and equal to the serial run up to the
+// round-off of re-associated force sums; also on an unsorted bed, whose seams
+// (scene/chunk_partition.hpp) are most of the rows.
 #include "jammed_block.hpp"
 
 #include <fluidbed/particles/packing.hpp>
@@ -25,7 +26,7 @@ template <class Recipe>
 struct Run {
   Matrix3X position, velocity, angular_velocity;
   Index contacts = 0, rebuilds = 0, seam_rows = 0, prefetch_ahead = 0;
-  int chunks = 0;
+  int chunks = 0, threads = 0;
   bool seams_disjoint = true;
 };
 
@@ -53,13 +54,14 @@ bool same_state(const Run<Recipe>& a, const Run<Recipe>& b) {
 
 // count particles; unsorted: shuffled and never re-sorted; prefetch: Params::prefetch_ahead.
 template <class Recipe>
-Run<Recipe> run(int threads, Index count = 4000, bool unsorted = false, Index prefetch = -1) {
+Run<Recipe> run(int threads, Index count = 4000, bool unsorted = false, Index prefetch = -1, int chunks_per_thread = 2) {
   test::JammedBlock block = test::jammed_block(count, 2e-6 * real(count), 7);
   typename scene::DemEngine<Recipe>::Params params;
   params.threads = threads;
   params.skin = 3e-6;  // rebuild (and every 2nd time reorder) often, so partitions are redone
   params.sort_every_rebuilds = unsorted ? 0 : 2;
   params.prefetch_ahead = prefetch;
+  params.chunks_per_thread = chunks_per_thread;
   if (unsorted) block.particles = shuffled(block.particles, 13);
   scene::DemEngine<Recipe> engine(block.particles, block.materials, block.domain, params);
   for (int n = 0; n < 80; ++n) engine.step();
@@ -76,23 +78,28 @@ Run<Recipe> run(int threads, Index count = 4000, bool unsorted = false, Index pr
   }
   out.contacts = engine.pair_contact_count();
   out.rebuilds = engine.list_rebuilds();
-  out.chunks = engine.force_chunks();
+  out.chunks = engine.pair_partition().chunks();
+  out.threads = engine.force_threads();
   out.seam_rows = engine.seam_rows();
   out.seams_disjoint = engine.pair_partition().seams_disjoint;
   out.prefetch_ahead = engine.prefetch_ahead();
   return out;
 }
 
+// `chunks`: the pair loop's chunks expected with `threads` threads and `chunks_per_thread`.
 template <class Recipe>
-void check_threads(int threads = 2, Index count = 4000, bool unsorted = false) {
-  const auto serial = run<Recipe>(1, count, unsorted);
-  const auto two = run<Recipe>(threads, count, unsorted);
-  const auto two_again = run<Recipe>(threads, count, unsorted);
+void check_threads(int threads = 2, Index count = 4000, bool unsorted = false, int chunks_per_thread = 2,
+                   int chunks = 2) {
+  const auto serial = run<Recipe>(1, count, unsorted, -1, chunks_per_thread);
+  const auto two = run<Recipe>(threads, count, unsorted, -1, chunks_per_thread);
+  const auto two_again = run<Recipe>(threads, count, unsorted, -1, chunks_per_thread);
   REQUIRE(serial.chunks == 1);
+  REQUIRE(serial.threads == 1);
   REQUIRE(serial.contacts > 1000);  // still jammed at the end: the pair loop has real work
   REQUIRE(serial.rebuilds > 3);
 #ifdef _OPENMP
-  REQUIRE(two.chunks == threads);
+  REQUIRE(two.threads == threads);
+  REQUIRE(two.chunks == chunks);
   REQUIRE(two.seam_rows > 0);  // the seams' pass ran
   if (unsorted) {
     CHECK(two.seam_rows > count / 2);  // neighbours anywhere: most rows cross a boundary
@@ -119,7 +126,17 @@ TEST_CASE("threaded pair loop: bit-identical per thread count, equal to serial u
 TEST_CASE("threaded pair loop on an unsorted bed: seams in one pass, still equal to serial", "[scene][threads]") {
   // 3 chunks (6000 particles, >= 2000 each) on a shuffled bed that is never re-sorted: the seams'
   // windows overlap, so they run one after another (the single-thread path of the seam pass).
-  check_threads<scene::PaperDemRecipe>(3, 6000, true);
+  check_threads<scene::PaperDemRecipe>(3, 6000, true, 2, 3);
+}
+
+TEST_CASE("threaded pair loop with several chunks per thread: bit-identical, equal to serial", "[scene][threads]") {
+  // 12,000 particles allow 6 chunks of >= 2000: 2 threads x 3 chunks each (five seams, two of
+  // them inside a thread's run), and 1 per thread; a bed of 4000 allows only 2.
+  SECTION("three per thread") { check_threads<scene::PaperDemRecipe>(2, 12000, false, 3, 6); }
+  SECTION("one per thread") { check_threads<scene::PaperDemRecipe>(2, 12000, false, 1, 2); }
+  SECTION("capped by the bed's size") { check_threads<scene::FrictionlessDemRecipe>(2, 4000, false, 8, 2); }
+  CHECK_THROWS_WITH(run<scene::PaperDemRecipe>(2, 4000, false, -1, 0), Catch::Contains("chunks_per_thread"));
+  CHECK_THROWS_WITH(run<scene::PaperDemRecipe>(2, 4000, false, -1, 65), Catch::Contains("chunks_per_thread"));
 }
 
 TEST_CASE("the pair kernel's lookahead prefetch changes no value", "[scene][threads]") {
