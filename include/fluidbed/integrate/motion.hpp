@@ -86,20 +86,9 @@ class MultistepMotion {
     }
     const Pass px = position_.begin_pass(dt), pv = velocity_.begin_pass(dt);
     const Pass pw = spin ? spin_.begin_pass(dt) : Pass{};
-    switch (px.used) {
-      case 1:
-        fused<1>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
-        break;
-      case 2:
-        if constexpr (Order >= 2) fused<2>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
-        break;
-      case 3:
-        if constexpr (Order >= 3) fused<3>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
-        break;
-      default:
-        if constexpr (Order >= 4) fused<4>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
-        break;
-    }
+    with_used_rates(px.used, [&](auto used) {
+      fused<decltype(used)::value>(px, pv, pw, x, v, force, inverse_mass, w, torque, inverse_inertia, values, dt, threads);
+    });
     position_.end_pass();
     velocity_.end_pass();
     if (spin) spin_.end_pass();
@@ -126,7 +115,7 @@ class MultistepMotion {
     }
     const Pass px = position_.begin_pass(dt), pv = velocity_.begin_pass(dt);
     const Pass pw = spin ? spin_.begin_pass(dt) : Pass{};
-    auto run = [&](auto used) {
+    with_used_rates(px.used, [&](auto used) {
       constexpr int Used = decltype(used)::value;
       const Index count = blocks.blocks();
       (void)threads;
@@ -142,21 +131,7 @@ class MultistepMotion {
           advance_particles<Used, false>(px, pv, px, x, v, force, inverse_mass, w, torque, inverse_inertia,
                                          blocks.begin(b), blocks.end(b), dt);
       }
-    };
-    switch (px.used) {
-      case 1:
-        run(std::integral_constant<int, 1>{});
-        break;
-      case 2:
-        if constexpr (Order >= 2) run(std::integral_constant<int, 2>{});
-        break;
-      case 3:
-        if constexpr (Order >= 3) run(std::integral_constant<int, 3>{});
-        break;
-      default:
-        if constexpr (Order >= 4) run(std::integral_constant<int, 4>{});
-        break;
-    }
+    });
     position_.end_pass();
     velocity_.end_pass();
     if (spin) spin_.end_pass();
@@ -191,6 +166,26 @@ class MultistepMotion {
 
  private:
   using Pass = typename History::Pass;
+
+  // f(std::integral_constant<int, Used>) for the number of past rates the pass uses (1 while the
+  // history fills, then Order): the advance is compiled once per count, its loops unrolled.
+  template <class F>
+  static void with_used_rates(int used, F&& f) {
+    switch (used) {
+      case 1:
+        f(std::integral_constant<int, 1>{});
+        break;
+      case 2:
+        if constexpr (Order >= 2) f(std::integral_constant<int, 2>{});
+        break;
+      case 3:
+        if constexpr (Order >= 3) f(std::integral_constant<int, 3>{});
+        break;
+      default:
+        if constexpr (Order >= 4) f(std::integral_constant<int, 4>{});
+        break;
+    }
+  }
 
   template <int Used>
   static void fused(const Pass& px, const Pass& pv, const Pass& pw, real* x, real* v, const real* force,
