@@ -114,10 +114,10 @@ class DemEngine {
     int threads = 1;                         // OpenMP threads of the force loops (0: omp_get_max_threads())
     // Chunks of the pair loop per thread (with two or more threads); thread t runs the t-th run
     // of consecutive chunks, so it keeps the particles the other loops give it. Two per thread
-    // took 10 % less CPU time per particle-step than one on the dense settled bed (107,800
-    // particles, 2 threads: 14 % more particle-steps/s; the sparse fluidized bed unchanged;
-    // docs/performance.md, "Session 16"). Bit-identical run to run for given threads and
-    // chunks_per_thread; other values change the round-off of the force sums only.
+    // against one on the dense settled bed (107,800 particles, 2 threads): a median 1.12x the
+    // particle-steps/s over 9 alternating pairs, from less CPU time per particle-step; the
+    // sparse fluidized bed unchanged (docs/performance.md, "Session 16"). Bit-identical run to
+    // run for given threads and chunks_per_thread; other values change the force sums' round-off.
     int chunks_per_thread = 2;
     PairKernel pair_kernel = PairKernel::automatic;  // pair-force loop (same results; speed)
     // Hand the heap's free memory back to the system during each list rebuild (glibc malloc_trim):
@@ -223,7 +223,7 @@ class DemEngine {
       motion_.after_forces_fused(store_.position.data(), store_.velocity.data(), store_.force.data(),
                                  store_.inverse_mass.data(), integrates_rotation ? store_.angular_velocity.data() : nullptr,
                                  integrates_rotation ? store_.torque.data() : nullptr,
-                                 integrates_rotation ? store_.inverse_inertia.data() : nullptr, n3, params_.dt, loop_threads());
+                                 integrates_rotation ? store_.inverse_inertia.data() : nullptr, n3, params_.dt, force_threads());
     } else if constexpr (rates_from_forces) {
       motion_.after_forces_scaled(store_.position.data(), store_.velocity.data(), store_.force.data(),
                                   store_.inverse_mass.data(), n3, params_.dt);
@@ -250,11 +250,11 @@ class DemEngine {
                                   store_.inverse_mass.data(), integrates_rotation ? store_.angular_velocity.data() : nullptr,
                                   integrates_rotation ? store_.torque.data() : nullptr,
                                   integrates_rotation ? store_.inverse_inertia.data() : nullptr, 3 * store_.size(),
-                                  params_.dt, loop_threads(), blocks, before_block);
+                                  params_.dt, force_threads(), blocks, before_block);
       complete_step();
     } else {
       const Index count = blocks.blocks();
-      const int team = loop_threads();
+      const int team = force_threads();
       (void)team;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
@@ -338,7 +338,7 @@ class DemEngine {
   // Threads asked for (Params::threads resolved), and those the force loops use since the last
   // rebuild (fewer for a small bed); the pair loop's chunks are in pair_partition().
   int threads() const { return threads_; }
-  int force_threads() const { return loop_threads(); }
+  int force_threads() const { return std::max(1, team_); }
   // Rows of the pair list whose pairs cross a chunk boundary (run after the chunks' interiors).
   Index seam_rows() const { return partition_.seam_rows(); }
   const ChunkPartition& pair_partition() const { return partition_; }
@@ -825,8 +825,7 @@ class DemEngine {
   // Threads for the history snapshot and restore of a rebuild (few particles: one).
   int rebuild_threads() const { return store_.size() >= 20000 ? threads_ : 1; }
 
-  // Threads of the force loops (set at each rebuild); chunks of the pair loop.
-  int loop_threads() const { return std::max(1, team_); }
+  // Chunks of the pair loop (set at each rebuild, with team_).
   int pair_chunks() const { return std::max(1, partition_.chunks()); }
 
   void reset_forces() {
@@ -834,7 +833,7 @@ class DemEngine {
     real* force = store_.force.data();
     const real* mass = store_.mass.data();
     const real gx = params_.gravity[0], gy = params_.gravity[1], gz = params_.gravity[2];
-    const int team = loop_threads();
+    const int team = force_threads();
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
 #else
@@ -899,7 +898,7 @@ class DemEngine {
 
   template <bool Periodic>
   void pair_loop() {
-    const int team = loop_threads();
+    const int team = force_threads();
     const int chunks = pair_chunks();
     if constexpr (has_walls) {
       wall_blocks_.resize(static_cast<std::size_t>(chunks));
@@ -959,7 +958,7 @@ class DemEngine {
   // build's loop; the blocked kernel evaluates the wall contacts inside its pair loop instead
   // (scene/wall_kernel.hpp, PairForceKernel::blocked's after_block).
   void wall_loop() {
-    const int team = loop_threads();
+    const int team = force_threads();
     const int chunks = pair_chunks();
     const typename WallKernel::Inputs in = wall_inputs();
     const std::int32_t* owner = wall_particle_.data();
@@ -1008,7 +1007,7 @@ class DemEngine {
 
   void compute_accelerations() {
     const Index n = store_.size();
-    const int team = loop_threads();
+    const int team = force_threads();
     const real* force = store_.force.data();
     const real* torque = store_.torque.data();
     const real* inverse_mass = store_.inverse_mass.data();
