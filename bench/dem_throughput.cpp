@@ -187,6 +187,7 @@ int compare_precision(const particles::ParticleStore& input, const search::Domai
   float_params.skin = params.skin;
   float_params.sort_every_rebuilds = params.sort_every_rebuilds;
   float_params.threads = params.threads;
+  float_params.chunks_per_thread = params.chunks_per_thread;
   Double exact(input, table, domain, params);
   Float rounded(input, table, domain, float_params);
   const long long warmup = opt.integer("warmup"), steps = opt.integer("steps"), block = opt.integer("block");
