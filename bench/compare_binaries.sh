@@ -9,9 +9,11 @@
 #   e.g. bench/compare_binaries.sh old/bench_dem_throughput new/bench_dem_throughput 8 \
 #          --input bed.xyzr --steps 300 --warmup 20 --threads 1
 # A and B must print "<number> particle-steps/s wall" (bench_dem_throughput does).
+# PIN=N in the environment runs both on CPU N (taskset -c): for one-thread runs on a VM whose
+# vCPUs differ in speed (docs/performance.md, "Session 17"), a pair must not straddle two.
 set -euo pipefail
 if [ $# -lt 3 ]; then
-  sed -n '2,11p' "$0"
+  sed -n '2,13p' "$0"
   exit 2
 fi
 a_bin=$1
@@ -20,10 +22,15 @@ pairs=$3
 shift 3
 case $pairs in '' | *[!0-9]*) echo "PAIRS must be a positive integer, got '$pairs'" >&2; exit 2 ;; esac
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+pin=()
+if [ -n "${PIN:-}" ]; then
+  case $PIN in *[!0-9]*) echo "PIN must be a CPU number, got '$PIN'" >&2; exit 2 ;; esac
+  pin=(taskset -c "$PIN")
+fi
 
 rate() {
   local out
-  out=$("$@" 2>&1) || { echo "run failed: $*" >&2; echo "$out" >&2; exit 1; }
+  out=$("${pin[@]}" "$@" 2>&1) || { echo "run failed: $*" >&2; echo "$out" >&2; exit 1; }
   echo "$out" | grep -o '[0-9.e+-]* particle-steps/s wall' | head -1 | cut -d' ' -f1
 }
 

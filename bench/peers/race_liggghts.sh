@@ -20,6 +20,12 @@
 #   --cores "1 2"       core counts (LIGGGHTS: mpirun -np C; fluidbed: --threads C)
 #   --skin M            neighbour skin in m for both engines (default 2.875e-5 = 0.4 r_min,
 #                       fluidbed's own default; passed to fluidbed as --skin when it has one)
+#   --pin CPU|rounds|none  where both engines' 1-core runs go (taskset -c): one CPU; "rounds"
+#                       (default): round r on the r-th CPU this script may run on, both engines
+#                       on the same one; "none": wherever the kernel puts them. The vCPUs of a
+#                       VM can differ in speed, and which one is slow can change within minutes
+#                       (docs/peers.md "session 17": 30-40 % on the 2-vCPU VM), so an unpinned
+#                       pair of runs may be timed on different ones
 #   --workdir DIR       outputs (default <repo>/build-peers/race)
 #   --fluidbed BIN      fluidbed driver (default <repo>/build/bench/bench_dem_throughput)
 #   --no-install        do not apt-get install liggghts / openmpi-bin when missing
@@ -36,7 +42,7 @@ TMPL="$HERE/decks/race.in.tmpl"
 STATE="" PARTICLES=107800 HEIGHT=0.1248 SEED=1 SETTLE_STEPS=10000 SETTLE_E=0.5
 STEPS=2000 WARMUP=200 ROUNDS=3 CORES="1 2" SKIN=2.875e-5
 WORKDIR="$ROOT/build-peers/race" FLUIDBED="$ROOT/build/bench/bench_dem_throughput"
-INSTALL=1 FORCE=0
+INSTALL=1 FORCE=0 PIN=rounds
 
 # Table 1 material and the paper's step (not options: the race is for this scene)
 YOUNGS=1.2e8 POISSON=0.3 REST=0.986 MU=0.1 DT=3.25e-7 DENSITY=1000
@@ -56,6 +62,7 @@ while [ $# -gt 0 ]; do
     --rounds) ROUNDS="$2"; shift 2;;
     --cores) CORES="$2"; shift 2;;
     --skin) SKIN="$2"; shift 2;;
+    --pin) PIN="$2"; shift 2;;
     --workdir) WORKDIR="$2"; shift 2;;
     --fluidbed) FLUIDBED="$2"; shift 2;;
     --no-install) INSTALL=0; shift;;
@@ -90,11 +97,28 @@ CPU=$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -1)
 VER=$( (liggghts -h 2>/dev/null || true) | grep -m1 -o 'LIGGGHTS-PUBLIC [0-9.]*' || true)
 echo "== machine: $(nproc) cores, ${CPU:-unknown CPU}; ${VER:-LIGGGHTS}; $(date -u +%Y-%m-%dT%H:%MZ)"
 
-# liggghts_run NP DECK LOG: run the deck on NP processes (NP=1: no mpirun)
+# The 1-core runs' CPUs (--pin): pin_cpu ROUND prints the round's CPU, or nothing (unpinned).
+PIN_CPUS=()
+if [ "$PIN" != none ]; then
+  command -v taskset >/dev/null 2>&1 || die "--pin needs taskset (util-linux); --pin none runs unpinned"
+  if [ "$PIN" = rounds ]; then
+    for range in $(taskset -cp $$ | sed 's/.*: *//' | tr ',' ' '); do
+      PIN_CPUS+=($(seq "${range%-*}" "${range#*-}"))
+    done
+  else
+    [[ "$PIN" =~ ^[0-9]+$ ]] || die "--pin '$PIN': a CPU number, rounds or none"
+    PIN_CPUS=("$PIN")
+  fi
+  echo "== 1-core runs of both engines pinned, round by round, to CPU(s) ${PIN_CPUS[*]} (--pin $PIN)"
+fi
+pin_cpu() { [ ${#PIN_CPUS[@]} -gt 0 ] && echo "${PIN_CPUS[$(( ($1 - 1) % ${#PIN_CPUS[@]} ))]}" || true; }
+
+# liggghts_run NP DECK LOG [CPU]: run the deck on NP processes (NP=1: no mpirun; on CPU if given)
 liggghts_run() {
-  local np=$1 deck=$2 log=$3
+  local np=$1 deck=$2 log=$3 cpu=${4:-}
   if [ "$np" = 1 ]; then
-    (cd "$WORKDIR" && liggghts -in "$deck" -log none) >"$log" 2>&1
+    local pin=(); [ -n "$cpu" ] && pin=(taskset -c "$cpu")
+    (cd "$WORKDIR" && "${pin[@]}" liggghts -in "$deck" -log none) >"$log" 2>&1
   else
     (cd "$WORKDIR" && "${MPIRUN[@]}" -np "$np" liggghts -in "$deck" -log none) >"$log" 2>&1
   fi || { tail -20 "$log" >&2; die "LIGGGHTS failed (log: $log)"; }
@@ -180,20 +204,23 @@ for r in $(seq 1 "$ROUNDS"); do
   for c in $CORES; do
     if [ "$HAVE_FB" = 1 ]; then
       log="$WORKDIR/fluidbed_r${r}_t$c.log"
-      OMP_NUM_THREADS=$c "$FLUIDBED" --input "$STATE" --steps "$STEPS" --threads "$c" "${FB_ARGS[@]}" >"$log" 2>&1 \
+      cpu=$(pin_cpu "$r"); pin=(); [ "$c" = 1 ] && [ -n "$cpu" ] && pin=(taskset -c "$cpu")
+      OMP_NUM_THREADS=$c "${pin[@]}" "$FLUIDBED" --input "$STATE" --steps "$STEPS" --threads "$c" "${FB_ARGS[@]}" >"$log" 2>&1 \
         || { tail -20 "$log" >&2; die "fluidbed failed (log: $log)"; }
       v=$("$PY" "$PEERS" fluidbed "$log" | "$PY" -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_second"])')
       echo "fluidbed $c $v" >> "$RESULTS"
-      printf '   round %d  fluidbed  %d core(s): %.4g particle-steps/s\n' "$r" "$c" "$v"
+      where=""; [ "$c" = 1 ] && [ -n "$cpu" ] && where=" on CPU $cpu"
+      printf '   round %d  fluidbed  %d core(s)%s: %.4g particle-steps/s\n' "$r" "$c" "$where" "$v"
     fi
     log="$WORKDIR/liggghts_r${r}_np$c.log"
-    liggghts_run "$c" "race_np$c.in" "$log"
+    liggghts_run "$c" "race_np$c.in" "$log" "$(pin_cpu "$r")"
     j=$("$PY" "$PEERS" loop "$log")
     v=$(echo "$j" | "$PY" -c 'import json,sys; print(json.load(sys.stdin)["particle_steps_per_second"])')
     t=$(echo "$j" | "$PY" -c 'import json,sys; print(json.load(sys.stdin)["loop_seconds"])')
     echo "liggghts $c $v" >> "$RESULTS"
-    printf '   round %d  LIGGGHTS  %d core(s): %.4g particle-steps/s (loop %.3f s, %d steps)\n' "$r" "$c" "$v" "$t" "$STEPS"
+    cpu=$(pin_cpu "$r"); where=""; [ "$c" = 1 ] && [ -n "$cpu" ] && where=" on CPU $cpu"
+    printf '   round %d  LIGGGHTS  %d core(s)%s: %.4g particle-steps/s (loop %.3f s, %d steps)\n' "$r" "$c" "$where" "$v" "$t" "$STEPS"
   done
 done
 [ "$HAVE_FB" = 1 ] || echo "   (fluidbed not run: its columns are empty)"
-"$PY" "$PEERS" summary "$RESULTS" --particles "$N" --steps "$STEPS" --state "$STATE" --cpu "${CPU:-unknown}"
+"$PY" "$PEERS" summary "$RESULTS" --particles "$N" --steps "$STEPS" --state "$STATE" --cpu "${CPU:-unknown}$([ ${#PIN_CPUS[@]} -gt 0 ] && echo "; 1-core runs pinned to CPU(s) ${PIN_CPUS[*]} by round")"
