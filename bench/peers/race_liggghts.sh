@@ -24,7 +24,7 @@
 #                       (default): round r on the r-th CPU this script may run on, both engines
 #                       on the same one; "none": wherever the kernel puts them. The vCPUs of a
 #                       VM can differ in speed, and which one is slow can change within minutes
-#                       (docs/peers.md "session 17": 30-40 % on the 2-vCPU VM), so an unpinned
+#                       (docs/performance.md "Session 17": 30-40 % on the 2-vCPU VM), so an unpinned
 #                       pair of runs may be timed on different ones
 #   --workdir DIR       outputs (default <repo>/build-peers/race)
 #   --fluidbed BIN      fluidbed driver (default <repo>/build/bench/bench_dem_throughput)
