@@ -34,8 +34,8 @@ class BlockReaction {
   // ranges. Depends only on the weights, never on the thread count.
   void plan(const voidage::TransferWeights& weights, Index cells, int threads = 1) {
     const Index n = weights.particle_count();
-    const Index* offset = weights.offsets.data();
-    const Index* cell = weights.cells.data();
+    const voidage::WeightIndex* offset = weights.offsets.data();
+    const voidage::WeightIndex* cell = weights.cells.data();
     block_ = smallest_block;
     for (;;) {
       const Index blocks = n == 0 ? 0 : (n + block_ - 1) / block_;
@@ -50,8 +50,8 @@ class BlockReaction {
         const Index p0 = b * block_, p1 = std::min(n, p0 + block_);
         Index lo = cells, hi = -1;
         for (Index k = offset[p0]; k < offset[p1]; ++k) {
-          lo = std::min(lo, cell[k]);
-          hi = std::max(hi, cell[k]);
+          lo = std::min(lo, Index(cell[k]));
+          hi = std::max(hi, Index(cell[k]));
         }
         if (hi < lo) lo = hi = 0;  // no entries: an empty range
         else ++hi;

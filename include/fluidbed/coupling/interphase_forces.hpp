@@ -132,8 +132,8 @@ class InterphaseForces {
 
   // The force pass's inputs and outputs (views; see force_block()).
   struct ForcePass {
-    const Index* offset = nullptr;
-    const Index* cell = nullptr;
+    const voidage::WeightIndex* offset = nullptr;
+    const voidage::WeightIndex* cell = nullptr;
     const real* weight = nullptr;
     const real* u_c = nullptr;
     const real* grad_p_c = nullptr;
@@ -159,8 +159,8 @@ class InterphaseForces {
     check_inputs(weights, gas, particle_velocity, radius, particle_force, cell_force_density);
     const Index n = weights.particle_count();
     if (parts) parts->resize(n);
-    const Index* __restrict offset = weights.offsets.data();
-    const Index* __restrict cell = weights.cells.data();
+    const voidage::WeightIndex* __restrict offset = weights.offsets.data();
+    const voidage::WeightIndex* __restrict cell = weights.cells.data();
     const real* __restrict weight = weights.weights.data();
     const real* __restrict eps_c = gas.voidage->data();
     const real* __restrict rho_c = gas.density->data();
@@ -277,8 +277,8 @@ class InterphaseForces {
   // named scalars: through the Eigen objects the data pointers were reloaded after every store
   // (0.93 -> 0.81 ms at 109,000 particles, bench/micro/voidage_schemes.cpp BM_InterphaseForces_Held).
   void force_block(const ForcePass& pass, Index b) const {
-    const Index* __restrict offset = pass.offset;
-    const Index* __restrict cell = pass.cell;
+    const voidage::WeightIndex* __restrict offset = pass.offset;
+    const voidage::WeightIndex* __restrict cell = pass.cell;
     const real* __restrict weight = pass.weight;
     const real* __restrict u_c = pass.u_c;
     const real* __restrict grad_p_c = pass.grad_p_c;
@@ -387,12 +387,12 @@ class InterphaseForces {
     // The range of the cell indices first (a reduction without exits, which vectorises: this runs
     // every step), then the first offender for the message.
     Index lo = 0, hi = 0;
-    const Index* cell = weights.cells.data();
+    const voidage::WeightIndex* cell = weights.cells.data();
     const std::size_t count = weights.cells.size();
     if (count > 0) lo = hi = cell[0];
     for (std::size_t k = 0; k < count; ++k) {
-      lo = std::min(lo, cell[k]);
-      hi = std::max(hi, cell[k]);
+      lo = std::min(lo, Index(cell[k]));
+      hi = std::max(hi, Index(cell[k]));
     }
     if (lo >= 0 && hi < cells) return;
     for (const Index c : weights.cells)

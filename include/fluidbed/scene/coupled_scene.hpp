@@ -33,6 +33,7 @@
 #include <cmath>
 #include <ctime>
 #include <string>
+#include <vector>
 
 namespace fluidbed::scene {
 
@@ -218,8 +219,9 @@ class CoupledScene {
     gas_.save_state(out);
     out.write_value("coupled.substeps", substeps_);
     out.write_value("coupled.reorders_at_weights", static_cast<long long>(reorders_at_weights_));
-    out.write("coupled.weights.offsets", weights_.offsets);
-    out.write("coupled.weights.cells", weights_.cells);
+    // In 64 bits, as before the weights' indices were 32-bit: older checkpoints still load.
+    out.write("coupled.weights.offsets", std::vector<Index>(weights_.offsets.begin(), weights_.offsets.end()));
+    out.write("coupled.weights.cells", std::vector<Index>(weights_.cells.begin(), weights_.cells.end()));
     out.write("coupled.weights.weights", weights_.weights);
     out.write("coupled.voidage", eps_.data(), static_cast<std::size_t>(eps_.size()));
     out.write("coupled.particle_volume", volume_.data(), static_cast<std::size_t>(volume_.size()));
@@ -240,20 +242,23 @@ class CoupledScene {
     substeps_ = in.template read_value<int>("coupled.substeps");
     require_in_range("checkpoint coupled.substeps", substeps_, 0, 1000);
     reorders_at_weights_ = static_cast<Index>(in.template read_value<long long>("coupled.reorders_at_weights"));
-    in.read("coupled.weights.offsets", weights_.offsets);
+    std::vector<Index> offsets, cell_indices;
+    in.read("coupled.weights.offsets", offsets);
     forces_.weights_changed();
-    in.read("coupled.weights.cells", weights_.cells);
+    in.read("coupled.weights.cells", cell_indices);
     in.read("coupled.weights.weights", weights_.weights);
     const Index cells = gas_.grid().cell_count();
-    const std::size_t entries = weights_.offsets.empty() ? 0 : static_cast<std::size_t>(weights_.offsets.back());
-    if (weights_.offsets.empty() || weights_.offsets[0] != 0 || weights_.cells.size() != entries ||
-        weights_.weights.size() != entries)
-      throw InvalidParameter("checkpoint coupled.weights size", double(weights_.cells.size()), "the CSR offsets' last entry");
-    for (std::size_t p = 1; p < weights_.offsets.size(); ++p)
-      if (weights_.offsets[p] < weights_.offsets[p - 1])
-        throw InvalidParameter("checkpoint coupled.weights.offsets", double(weights_.offsets[p]), "non-decreasing");
-    for (Index c : weights_.cells)
+    const std::size_t entries = offsets.empty() ? 0 : static_cast<std::size_t>(offsets.back());
+    if (offsets.empty() || offsets[0] != 0 || cell_indices.size() != entries || weights_.weights.size() != entries)
+      throw InvalidParameter("checkpoint coupled.weights size", double(cell_indices.size()), "the CSR offsets' last entry");
+    voidage::check_weight_count(entries);
+    for (std::size_t p = 1; p < offsets.size(); ++p)
+      if (offsets[p] < offsets[p - 1])
+        throw InvalidParameter("checkpoint coupled.weights.offsets", double(offsets[p]), "non-decreasing");
+    for (Index c : cell_indices)
       if (c < 0 || c >= cells) throw InvalidParameter("checkpoint coupled.weights cell", double(c), "[0, " + std::to_string(cells - 1) + "]");
+    weights_.offsets.assign(offsets.begin(), offsets.end());  // in range: checked above
+    weights_.cells.assign(cell_indices.begin(), cell_indices.end());
     in.read("coupled.voidage", eps_.data(), static_cast<std::size_t>(eps_.size()));
     in.read("coupled.particle_volume", volume_.data(), static_cast<std::size_t>(volume_.size()));
     in.read("coupled.cell_force", cell_force_.data(), static_cast<std::size_t>(cell_force_.size()));

@@ -56,7 +56,7 @@ class PlanarOverlapBatch {
   real w0_[run], wx_[run], wy_[run], wxy_[run];
   real volume_[4][run], cell_[4][run], total_[run], scalar_[run];
   Index edge_[run];
-  Index cell_buffer_[4 * run];
+  WeightIndex cell_buffer_[4 * run];
   real weight_buffer_[4 * run];
 
   static constexpr real far_index = 1073741824.0;  // 2^30: beyond it the wrap below is not exact
@@ -198,16 +198,17 @@ class PlanarOverlapBatch {
       const real total = total_[q];
       for (int c = 0; c < 4; ++c) {
         const real v = volume_[c][q];
-        cell_buffer_[k] = static_cast<Index>(cell_[c][q]);
+        cell_buffer_[k] = static_cast<WeightIndex>(cell_[c][q]);
         weight_buffer_[k] = v / total;
         k += v != 0.0;
       }
-      out.offsets.push_back(static_cast<Index>(out.cells.size()) + k);
+      out.offsets.push_back(static_cast<WeightIndex>(out.cells.size() + static_cast<std::size_t>(k)));
     }
     flush(out, k);
   }
   void flush(TransferWeights& out, Index& k) const {
     out.cells.insert(out.cells.end(), cell_buffer_, cell_buffer_ + k);
+    check_weight_count(out.cells.size());  // past the limit the offsets cast above are wrong: throw
     out.weights.insert(out.weights.end(), weight_buffer_, weight_buffer_ + k);
     k = 0;
   }

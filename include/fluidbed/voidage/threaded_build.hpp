@@ -78,6 +78,7 @@ class ThreadedWeightBuilder {
       particles += parts_[t].weights.offsets.size() - 1;
       weights += parts_[t].weights.cells.size();
     }
+    check_weight_count(weights);
     out.offsets.resize(particles + 1);
     out.cells.resize(weights);
     out.weights.resize(weights);
@@ -88,7 +89,7 @@ class ThreadedWeightBuilder {
     for (int t = 0; t < threads; ++t) {
       const TransferWeights& part = parts_[static_cast<std::size_t>(t)].weights;
       const std::size_t p0 = first_particle[static_cast<std::size_t>(t)], k0 = first_weight[static_cast<std::size_t>(t)];
-      for (std::size_t p = 1; p < part.offsets.size(); ++p) out.offsets[p0 + p] = static_cast<Index>(k0) + part.offsets[p];
+      for (std::size_t p = 1; p < part.offsets.size(); ++p) out.offsets[p0 + p] = static_cast<WeightIndex>(k0) + part.offsets[p];
       std::copy(part.cells.begin(), part.cells.end(), out.cells.begin() + static_cast<std::ptrdiff_t>(k0));
       std::copy(part.weights.begin(), part.weights.end(), out.weights.begin() + static_cast<std::ptrdiff_t>(k0));
     }

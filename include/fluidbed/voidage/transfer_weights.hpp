@@ -11,16 +11,32 @@
 #include <fluidbed/fluid/grid.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace fluidbed::voidage {
 
+// Cell indices and CSR offsets in 32 bits: the coupled step streams the weights every step and
+// rebuilds them every few, mostly from memory; with a third fewer bytes its drag part took
+// 15-18 % less time and its voidage part 3-5 % (docs/performance.md, "Session 17"). The builds
+// check that the grid and the entry count fit.
+using WeightIndex = std::int32_t;
+inline constexpr Index max_weight_index = std::numeric_limits<WeightIndex>::max();
+
+// Throws when a weights' entry count no longer fits WeightIndex.
+inline void check_weight_count(std::size_t entries) {
+  if (entries > static_cast<std::size_t>(max_weight_index))
+    throw InvalidParameter("transfer weight entries", static_cast<double>(entries),
+                           "at most " + std::to_string(max_weight_index) + " (32-bit offsets)");
+}
+
 // Particle p's cells and weights (fractions of its volume) are in [offsets[p], offsets[p+1]);
 // the weights of a particle are > 0 and sum to 1 (to rounding).
 struct TransferWeights {
-  std::vector<Index> offsets{0};
-  std::vector<Index> cells;
+  std::vector<WeightIndex> offsets{0};
+  std::vector<WeightIndex> cells;
   std::vector<real> weights;
 
   Index particle_count() const { return offsets.empty() ? 0 : static_cast<Index>(offsets.size()) - 1; }
@@ -38,10 +54,13 @@ struct TransferWeights {
     weights.clear();
   }
   void push(Index cell_index, real w) {
-    cells.push_back(cell_index);
+    cells.push_back(static_cast<WeightIndex>(cell_index));  // < cell count, checked by the build
     weights.push_back(w);
   }
-  void close_particle() { offsets.push_back(static_cast<Index>(cells.size())); }
+  void close_particle() {
+    check_weight_count(cells.size());
+    offsets.push_back(static_cast<WeightIndex>(cells.size()));
+  }
 };
 
 // Weighted average of a cell field at particle p [unit of the field].
@@ -132,6 +151,9 @@ inline Index wrapped(const fluid::Grid& g, int a, Index i) { return g.cells[a] =
 
 inline void check_inputs(const fluid::Grid& grid, const Matrix3X& position, const ArrayX& radius) {
   grid.validate();
+  if (grid.cell_count() > max_weight_index)
+    throw InvalidParameter("grid cell count", static_cast<double>(grid.cell_count()),
+                           "at most " + std::to_string(max_weight_index) + " (the weights' 32-bit cell indices)");
   if (position.cols() != radius.size())
     throw InvalidParameter("position count", static_cast<double>(position.cols()),
                            "equal to the radius count " + std::to_string(radius.size()));

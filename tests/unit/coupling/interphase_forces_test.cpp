@@ -357,7 +357,7 @@ TEST_CASE("interphase forces: held coefficients with weights changed in place", 
   Matrix3X force = Matrix3X::Zero(3, n), cell_force = Matrix3X::Zero(3, cells);
   kernel.apply(s.weights, s.gas(), s.velocity, s.radius, force, cell_force);
   // The same particles moved by one cell along the periodic x axis: other cells, same sizes.
-  for (Index& c : s.weights.cells) {  // linear index i + nx (j + ny k): shift i by one, periodically
+  for (auto& c : s.weights.cells) {  // linear index i + nx (j + ny k): shift i by one, periodically
     const Index nx = s.grid.cells[0], i = c % nx;
     c += (i + 1) % nx - i;
   }

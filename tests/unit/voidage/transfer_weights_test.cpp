@@ -165,6 +165,24 @@ TEMPLATE_TEST_CASE("every scheme: threads give the one-thread weights bit for bi
   CHECK_THROWS_AS(builder.build(scheme, g, x, r, threaded, 3), RunAborted);
 }
 
+TEMPLATE_TEST_CASE("every scheme: a grid beyond the weights' 32-bit cell indices is refused", "[voidage]", ExactOverlap,
+                   Centroid, Divided) {
+  // 2^11 x 2^11 x 2^10 = 2^32 cells, twice what a signed 32-bit index can count. Refused, by
+  // name, before any weight is written (nothing of the size of the grid is allocated).
+  const TestType scheme{};
+  INFO(TestType::name);
+  const Grid g = make_grid({2048, 2048, 1024}, Vec3(1e-3, 1e-3, 1e-3));
+  Matrix3X x(3, 1);
+  x.col(0) = g.origin + Vec3(0.5e-3, 0.5e-3, 0.5e-3);
+  TransferWeights w;
+  CHECK_THROWS_WITH(scheme.build(g, x, ArrayX::Constant(1, 0.1e-3), w), Catch::Contains("grid cell count"));
+  ThreadedWeightBuilder builder;
+  CHECK_THROWS_WITH(builder.build(scheme, g, x, ArrayX::Constant(1, 0.1e-3), w, 2), Catch::Contains("grid cell count"));
+  // The largest count that fits is accepted by the entry check, one more is not.
+  CHECK_NOTHROW(check_weight_count(static_cast<std::size_t>(max_weight_index)));
+  CHECK_THROWS_WITH(check_weight_count(static_cast<std::size_t>(max_weight_index) + 1), Catch::Contains("32-bit offsets"));
+}
+
 TEST_CASE("ExactOverlap weights are the closed-form overlaps", "[voidage]") {
   const Grid g = make_grid({4, 4, 4}, Vec3(1e-3, 0.8e-3, 1.1e-3));
   // A sphere across a vertex, one across an edge only, one across a face only, one inside.
