@@ -172,12 +172,14 @@ TEMPLATE_TEST_CASE("every scheme: a grid beyond the weights' 32-bit cell indices
   const TestType scheme{};
   INFO(TestType::name);
   const Grid g = make_grid({2048, 2048, 1024}, Vec3(1e-3, 1e-3, 1e-3));
-  Matrix3X x(3, 1);
-  x.col(0) = g.origin + Vec3(0.5e-3, 0.5e-3, 0.5e-3);
+  // Enough particles for the threaded builder to take its parallel path.
+  const Index n = ThreadedWeightBuilder::parallel_threshold;
+  const Matrix3X x = (g.origin + Vec3(0.5e-3, 0.5e-3, 0.5e-3)).replicate(1, n);
+  const ArrayX r = ArrayX::Constant(n, 0.1e-3);
   TransferWeights w;
-  CHECK_THROWS_WITH(scheme.build(g, x, ArrayX::Constant(1, 0.1e-3), w), Catch::Contains("grid cell count"));
+  CHECK_THROWS_WITH(scheme.build(g, x, r, w), Catch::Contains("grid cell count"));
   ThreadedWeightBuilder builder;
-  CHECK_THROWS_WITH(builder.build(scheme, g, x, ArrayX::Constant(1, 0.1e-3), w, 2), Catch::Contains("grid cell count"));
+  CHECK_THROWS_WITH(builder.build(scheme, g, x, r, w, 2), Catch::Contains("grid cell count"));
   // The largest count that fits is accepted by the entry check, one more is not.
   CHECK_NOTHROW(check_weight_count(static_cast<std::size_t>(max_weight_index)));
   CHECK_THROWS_WITH(check_weight_count(static_cast<std::size_t>(max_weight_index) + 1), Catch::Contains("32-bit offsets"));
